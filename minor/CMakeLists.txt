@@ -1,0 +1,125 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(minor)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS
+  diagnostic_updater
+  geometry_msgs
+  message_filters
+  nav_msgs
+  rosbag
+  roscpp
+  sensor_msgs
+  std_srvs
+  tf2
+  tf2_eigen
+  tf2_geometry_msgs
+  tf2_msgs
+  tf2_ros
+)
+find_package(Eigen3 REQUIRED)
+find_package(Threads REQUIRED)
+
+catkin_python_setup()
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS diagnostic_updater geometry_msgs message_filters nav_msgs rosbag roscpp
+    sensor_msgs std_srvs tf2 tf2_eigen tf2_geometry_msgs tf2_msgs tf2_ros
+  DEPENDS EIGEN3
+)
+
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+
+# --- the ROS-free core: knows nothing of ROS, tested with gtest alone ---
+add_library(${PROJECT_NAME}_core
+  src/core/laser_scan.cpp
+  src/core/map_export.cpp
+  src/core/map_update.cpp
+  src/core/motion_model.cpp
+  src/core/occupancy_grid.cpp
+  src/core/particle_filter.cpp
+  src/core/resampler.cpp
+  src/core/scan_matcher.cpp
+  src/core/sensor_model.cpp
+  src/core/thread_pool.cpp
+)
+target_link_libraries(${PROJECT_NAME}_core Threads::Threads)
+
+add_executable(benchmark_core src/benchmark/benchmark_core.cpp)
+target_link_libraries(benchmark_core ${PROJECT_NAME}_core)
+
+# --- the ROS shell: message conversion, parameters, the node, the offline runner ---
+add_library(${PROJECT_NAME}_ros
+  src/node/map_files.cpp
+  src/node/msg_conversion.cpp
+  src/node/param_source.cpp
+  src/node/scan_processor.cpp
+  src/node/slam_node.cpp
+  src/node/slam_params.cpp
+)
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
+
+add_executable(slam_node src/node/slam_node_main.cpp)
+target_link_libraries(slam_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+
+add_executable(slam_offline src/node/slam_offline.cpp)
+target_link_libraries(slam_offline ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros benchmark_core slam_node slam_offline
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+)
+
+# --- Python executables, and the package's data ---
+catkin_install_python(PROGRAMS
+  scripts/autodrive
+  scripts/benchmark_sim
+  scripts/evaluate
+  scripts/make_world_maps
+  scripts/sim_node
+  scripts/teleop_keyboard
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(DIRECTORY config launch rviz worlds
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+
+# --- tests ---
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+
+  file(GLOB CORE_TEST_SOURCES ${PROJECT_SOURCE_DIR}/test/core/test_*.cpp)
+  catkin_add_gtest(test_core test/core/main.cpp ${CORE_TEST_SOURCES})
+  if(TARGET test_core)
+    target_link_libraries(test_core ${PROJECT_NAME}_core)
+    target_compile_definitions(test_core PRIVATE
+      MINOR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../../shared")
+  endif()
+
+  # Python unit tests (no ROS master): one pytest run over test/python.
+  catkin_run_tests_target(pytest python pytest-python.xml
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/python --junit-xml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-python.xml"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+  file(GLOB ROSTESTS ${PROJECT_SOURCE_DIR}/test/*.test)
+  foreach(t ${ROSTESTS})
+    add_rostest(${t})
+  endforeach()
+
+  roslaunch_add_file_check(launch)
+endif()

@@ -1,0 +1,124 @@
+// A growable occupancy grid in TinySLAM's convention, stored as reference-counted
+// tiles so that particles can share everything they have not changed.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace minor {
+
+/// Cell values are the belief that a cell is free, TinySLAM-style: 0 is certainly
+/// occupied, 65535 certainly free, and every cell starts at the midpoint.
+constexpr uint16_t kCellOccupied = 0;
+constexpr uint16_t kCellFree = 65535;
+constexpr uint16_t kCellUnknown = 32768;
+
+constexpr int kTileBits = 6;  // 64 x 64 cells per tile
+constexpr int kTileSize = 1 << kTileBits;
+constexpr int kTileMask = kTileSize - 1;
+constexpr int kTileCells = kTileSize * kTileSize;
+
+/// The coarse level keeps the darkest value of each 4 x 4 block of cells: walls
+/// dilated by a few cells give the scan matcher a wide basin to start in.
+constexpr int kCoarseBits = 2;
+constexpr int kCoarseFactor = 1 << kCoarseBits;
+constexpr int kCoarseTileSize = kTileSize >> kCoarseBits;  // coarse cells per tile side
+constexpr int kCoarseTileMask = kCoarseTileSize - 1;
+
+struct Tile {
+  uint16_t cells[kTileCells];
+  uint16_t coarse[kCoarseTileSize * kCoarseTileSize];
+  uint64_t observed[kTileCells / 64];  // one bit per cell: ever written?
+  bool coarse_stale = false;           // cells written since `coarse` was computed
+
+  Tile();
+  /// Recomputes `coarse` from `cells`.
+  void refreshCoarse();
+};
+
+/// Integer cell coordinates are global: cell (i, j) covers
+/// [i * resolution, (i + 1) * resolution) x [j * resolution, (j + 1) * resolution)
+/// in the map frame. Copying a grid copies tile references, not cells; a shared
+/// tile is cloned the first time the copy writes into it.
+class OccupancyGrid {
+ public:
+  explicit OccupancyGrid(double resolution = 0.05);
+
+  double resolution() const { return resolution_; }
+  double inverseResolution() const { return inv_resolution_; }
+
+  /// The cell that contains a map-frame point.
+  int cellIndex(double coordinate) const {
+    return static_cast<int>(coordinate * inv_resolution_ + kIndexOffset) - kIndexOffsetInt;
+  }
+
+  uint16_t value(int cx, int cy) const {
+    const Tile* t = tile(cx, cy);
+    return t ? t->cells[cellOffset(cx, cy)] : kCellUnknown;
+  }
+
+  bool observed(int cx, int cy) const {
+    const Tile* t = tile(cx, cy);
+    if (!t) return false;
+    const int o = cellOffset(cx, cy);
+    return (t->observed[o >> 6] >> (o & 63)) & 1U;
+  }
+
+  /// The coarse level: the darkest cell of the 4 x 4 block (qx, qy), i.e. of cells
+  /// [4 qx, 4 qx + 4) x [4 qy, 4 qy + 4). Only as fresh as the last refreshCoarse().
+  uint16_t coarseValue(int qx, int qy) const {
+    const Tile* t = tile(qx << kCoarseBits, qy << kCoarseBits);
+    return t ? t->coarse[coarseOffset(qx, qy)] : kCellUnknown;
+  }
+
+  /// Writable pointer to a cell: grows the grid and un-shares the tile as needed.
+  /// Marks the cell observed and its tile's coarse level stale.
+  uint16_t* mutableCell(int cx, int cy);
+
+  /// Brings the coarse level of the tiles written since the last call up to date,
+  /// within this box of cells (updateMap calls it for the box of its scan).
+  void refreshCoarse(int min_cx, int min_cy, int max_cx, int max_cy);
+
+  /// Makes sure the cells of this box are inside the grid's tile array.
+  void reserve(int min_cx, int min_cy, int max_cx, int max_cy);
+
+  /// Bounds (inclusive) of the allocated tiles, in cells; false if the grid is empty.
+  bool bounds(int* min_cx, int* min_cy, int* max_cx, int* max_cy) const;
+
+  /// Tiles allocated by this grid (shared ones included).
+  size_t tileCount() const;
+  /// How many of this grid's tiles are also referenced elsewhere.
+  size_t sharedTileCount() const;
+  /// True when both grids hold the same tile object for this cell.
+  bool sharesTileWith(const OccupancyGrid& other, int cx, int cy) const;
+
+  void clear();
+
+  const Tile* tile(int cx, int cy) const {
+    const int tx = (cx >> kTileBits) - tx0_, ty = (cy >> kTileBits) - ty0_;
+    if (static_cast<unsigned>(tx) >= static_cast<unsigned>(ntx_) ||
+        static_cast<unsigned>(ty) >= static_cast<unsigned>(nty_))
+      return nullptr;
+    return tiles_[static_cast<size_t>(ty) * ntx_ + tx].get();
+  }
+
+  static int cellOffset(int cx, int cy) { return ((cy & kTileMask) << kTileBits) | (cx & kTileMask); }
+  static int coarseOffset(int qx, int qy) {
+    return ((qy & kCoarseTileMask) << (kTileBits - kCoarseBits)) | (qx & kCoarseTileMask);
+  }
+
+ private:
+  // Keeps float-to-int conversion a truncation of a positive number, i.e. a floor.
+  static constexpr double kIndexOffset = 1 << 24;
+  static constexpr int kIndexOffsetInt = 1 << 24;
+
+  double resolution_;
+  double inv_resolution_;
+  int tx0_ = 0, ty0_ = 0;  // tile coordinates of tiles_[0]
+  int ntx_ = 0, nty_ = 0;
+  std::vector<std::shared_ptr<Tile>> tiles_;
+};
+
+}  // namespace minor

@@ -1,0 +1,98 @@
+// PF-TinySLAM: a particle filter whose particles each carry a pose and a map
+// (report Algorithms 1 and 2), with TinySLAM's hill climbing as the proposal.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "minor/laser_scan.h"
+#include "minor/occupancy_grid.h"
+#include "minor/pose2d.h"
+#include "minor/slam_options.h"
+#include "minor/thread_pool.h"
+
+namespace minor {
+
+/// One pose of a particle's history; histories share their common past.
+struct TrajectoryNode {
+  double stamp;
+  Pose2D pose;
+  std::shared_ptr<const TrajectoryNode> parent;
+};
+
+struct StampedPose {
+  double stamp;  // s
+  Pose2D pose;
+};
+
+struct Particle {
+  Pose2D pose;
+  double log_weight = 0.0;
+  ScanFit last_fit;
+  OccupancyGrid map;
+  std::shared_ptr<const TrajectoryNode> history;
+};
+
+/// What one call to ParticleFilter::addScan did.
+struct UpdateResult {
+  ScanStatus status = ScanStatus::kOk;
+  bool resampled = false;
+  double neff = 0.0;
+  int iterations = 0;  // mutations evaluated, all particles together
+};
+
+class ParticleFilter {
+ public:
+  explicit ParticleFilter(const SlamOptions& options);
+  ~ParticleFilter();
+
+  /// Processes a scan taken at `stamp` (s). `odom` is the odometry pose of the base
+  /// at that stamp, if any; it is ignored when options.use_odom is false. A scan
+  /// that fails conversion leaves the filter exactly as it was.
+  UpdateResult addScan(const LaserScan& scan, const LaserMount& mount, double stamp,
+                       const std::optional<Pose2D>& odom);
+
+  /// Same, from points already converted (the conversion's status must be kOk).
+  UpdateResult addPoints(const ScanPoints& points, double stamp, const std::optional<Pose2D>& odom);
+
+  /// Forgets everything: no map, particles back at the origin.
+  void reset();
+
+  const SlamOptions& options() const { return options_; }
+  bool initialized() const { return initialized_; }
+  size_t scanCount() const { return scan_count_; }
+
+  const std::vector<Particle>& particles() const { return particles_; }
+  /// Normalised weights, in the particles' order.
+  std::vector<double> weights() const;
+  int bestIndex() const { return best_; }
+  const Particle& best() const { return particles_[best_]; }
+  Pose2D bestPose() const { return particles_[best_].pose; }
+  /// Weighted covariance of (x, y, theta) over the cloud, row-major 3x3.
+  std::array<double, 9> covariance() const;
+  double neff() const { return neff_; }
+  /// The best particle's own history, oldest first.
+  std::vector<StampedPose> bestTrajectory() const;
+  /// The odometry pose of the last processed scan, if any.
+  std::optional<Pose2D> lastOdom() const { return last_odom_; }
+
+ private:
+  void resample(std::vector<double>* weights, uint64_t scan_seed);
+
+  SlamOptions options_;
+  std::unique_ptr<ThreadPool> pool_;
+  std::vector<Particle> particles_;
+  std::optional<Pose2D> last_odom_;
+  bool initialized_ = false;
+  size_t scan_count_ = 0;
+  int best_ = 0;
+  double neff_ = 0.0;
+};
+
+/// Releases a history chain iteratively (a long chain would otherwise recurse once
+/// per node in shared_ptr's destructor).
+void releaseHistory(std::shared_ptr<const TrajectoryNode>* history);
+
+}  // namespace minor

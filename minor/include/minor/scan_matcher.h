@@ -1,0 +1,44 @@
+// Random-mutation hill climbing over the sensor model (report Algorithm 4).
+#pragma once
+
+#include <vector>
+
+#include "minor/occupancy_grid.h"
+#include "minor/pose2d.h"
+#include "minor/rng.h"
+#include "minor/sensor_model.h"
+
+namespace minor {
+
+struct ScanMatcherOptions {
+  double sigma_xy = 0.045;          // m, std of translation mutations
+  double sigma_theta = 0.349066;    // rad (20 deg), std of rotation mutations
+  int max_iterations = 1000;        // mutations tried per search
+  /// TinySLAM's refinement: after this many failed mutations in a row the sigmas
+  /// are halved (0 disables refinement).
+  int failures_before_halving = 50;
+  /// The search ends early after this many halvings followed by a failed run.
+  int max_halvings = 4;
+  /// Coarse-to-fine: the first `coarse_halvings` levels of the schedule score on
+  /// the grid's coarse (dilated) level, for at most `coarse_iterations` mutations
+  /// of the max_iterations budget, with every `coarse_point_stride`-th point.
+  int coarse_halvings = 2;
+  int coarse_iterations = 300;
+  int coarse_point_stride = 2;
+  /// Mutate translation, rotation and both in turn instead of always both.
+  bool split_mutations = true;
+};
+
+struct MatchResult {
+  Pose2D pose;
+  ScanFit fit;
+  int iterations = 0;  // mutations evaluated
+  int improvements = 0;
+};
+
+/// Climbs from `start`: each mutation is a Gaussian step around the best pose so
+/// far, kept only when it fits better (best = current, the report's intent).
+MatchResult matchScan(const OccupancyGrid& grid, const std::vector<Point2D>& points,
+                      const Pose2D& start, const ScanMatcherOptions& options, Rng* rng);
+
+}  // namespace minor

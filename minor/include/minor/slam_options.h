@@ -1,0 +1,34 @@
+// Every tunable of the core in one place, with the defaults the node ships.
+// Defaults suit a TurtleBot3 burger with an LDS-01 (360 beams, 3.5 m).
+#pragma once
+
+#include <cstdint>
+
+#include "minor/laser_scan.h"
+#include "minor/map_update.h"
+#include "minor/motion_model.h"
+#include "minor/scan_matcher.h"
+
+namespace minor {
+
+struct SlamOptions {
+  int particles = 10;
+  double resolution = 0.05;  // m/cell
+  /// Resample when N_eff drops below this fraction of the particle count.
+  double resample_threshold = 0.5;
+  /// Scales the sensor model into a log-likelihood: log w += -n * fit / T, where
+  /// fit is the normalised mean end-point value and n the number of match points.
+  double likelihood_temperature = 10.0;
+  /// With odometry, motion noise is sampled from `motion`; without, every particle
+  /// starts its search where it was.
+  bool use_odom = true;
+  uint64_t seed = 0;
+  int threads = 0;  // 0: one per hardware thread
+
+  ScanOptions scan;
+  MapUpdateOptions map;
+  ScanMatcherOptions matcher;
+  MotionNoise motion;
+};
+
+}  // namespace minor

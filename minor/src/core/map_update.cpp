@@ -1,0 +1,93 @@
+#include "minor/map_update.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "minor/bresenham.h"
+
+namespace minor {
+
+namespace {
+
+int blendFactor(double quality) {
+  return std::clamp(static_cast<int>(std::lround(quality * 256.0)), 0, 256);
+}
+
+inline void blend(uint16_t* cell, int target, int alpha) {
+  *cell = static_cast<uint16_t>(((256 - alpha) * static_cast<int>(*cell) + alpha * target) >> 8);
+}
+
+}  // namespace
+
+void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOptions& options,
+               OccupancyGrid* grid) {
+  const Point2D o = pose.transform(scan.origin);
+  const int ox = grid->cellIndex(o.x), oy = grid->cellIndex(o.y);
+  const int alpha = blendFactor(options.quality);
+  const int alpha_free = blendFactor(options.no_return_quality);
+  const double half_hole = std::max(options.hole_width * 0.5, grid->resolution() * 0.5);
+
+  // Grow once for the whole scan instead of cell by cell.
+  int lo_x = ox, lo_y = oy, hi_x = ox, hi_y = oy;
+  auto extend = [&](const Point2D& p, double beyond) {
+    const double dx = p.x - o.x, dy = p.y - o.y;
+    const double d = std::hypot(dx, dy);
+    const double k = d > 0.0 ? (d + beyond) / d : 1.0;
+    const int cx = grid->cellIndex(o.x + dx * k), cy = grid->cellIndex(o.y + dy * k);
+    lo_x = std::min(lo_x, cx);
+    lo_y = std::min(lo_y, cy);
+    hi_x = std::max(hi_x, cx);
+    hi_y = std::max(hi_y, cy);
+  };
+  std::vector<Point2D> hits(scan.hits.size()), clears(scan.clear_ends.size());
+  for (size_t i = 0; i < hits.size(); ++i) {
+    hits[i] = pose.transform(scan.hits[i]);
+    extend(hits[i], half_hole);
+  }
+  for (size_t i = 0; i < clears.size(); ++i) {
+    clears[i] = pose.transform(scan.clear_ends[i]);
+    extend(clears[i], 0.0);
+  }
+  grid->reserve(lo_x, lo_y, hi_x, hi_y);
+
+  // Free-space rays of no-return beams first, so that hits drawn after them win.
+  for (const Point2D& e : clears) {
+    traceLine(ox, oy, grid->cellIndex(e.x), grid->cellIndex(e.y), [&](int x, int y, int, int) {
+      blend(grid->mutableCell(x, y), kCellFree, alpha_free);
+      return true;
+    });
+  }
+
+  for (const Point2D& h : hits) {
+    const double dx = h.x - o.x, dy = h.y - o.y;
+    const double dist = std::hypot(dx, dy);
+    if (dist <= 0.0) continue;
+    const double k = (dist + half_hole) / dist;
+    const int ex = grid->cellIndex(o.x + dx * k), ey = grid->cellIndex(o.y + dy * k);
+    const double ux = dx / dist, uy = dy / dist, res = grid->resolution();
+    // Measured from cell centres, so the profile does not depend on where in
+    // its cell the laser happens to be.
+    const double base = -(h.x - 0.5 * res) * ux - (h.y - 0.5 * res) * uy;
+    traceLine(ox, oy, ex, ey, [&](int x, int y, int, int) {
+      // Signed distance of this cell from the hit along the beam.
+      const double s = (x * res) * ux + (y * res) * uy + base;
+      if (s < -half_hole) {
+        blend(grid->mutableCell(x, y), kCellFree, alpha);
+      } else if (s <= 0.0) {
+        const double f = (s + half_hole) / half_hole;  // 0 at the hole's edge, 1 at the hit
+        blend(grid->mutableCell(x, y), static_cast<int>(kCellFree * (1.0 - f)), alpha);
+      } else {
+        // Behind the hit the V rises as steeply as in front (a symmetric basin
+        // keeps the match unbiased), but a cell is only ever darkened here, so
+        // nothing behind an obstacle turns free.
+        const int target = static_cast<int>(kCellFree * (s / half_hole));
+        uint16_t* cell = grid->mutableCell(x, y);
+        if (target < *cell) blend(cell, target, alpha);
+      }
+      return true;
+    });
+  }
+  grid->refreshCoarse(lo_x, lo_y, hi_x, hi_y);
+}
+
+}  // namespace minor

@@ -1,0 +1,170 @@
+#include "minor/particle_filter.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "minor/map_update.h"
+#include "minor/motion_model.h"
+#include "minor/resampler.h"
+#include "minor/scan_matcher.h"
+
+namespace minor {
+
+void releaseHistory(std::shared_ptr<const TrajectoryNode>* history) {
+  std::shared_ptr<const TrajectoryNode> node = std::move(*history);
+  // Unlink nodes we hold the last reference to, one at a time.
+  while (node && node.use_count() == 1) {
+    std::shared_ptr<const TrajectoryNode> parent = node->parent;
+    node.reset();
+    node = std::move(parent);
+  }
+}
+
+ParticleFilter::ParticleFilter(const SlamOptions& options)
+    : options_(options), pool_(std::make_unique<ThreadPool>(options.threads)) {
+  options_.particles = std::max(1, options_.particles);
+  reset();
+}
+
+ParticleFilter::~ParticleFilter() {
+  for (auto& p : particles_) releaseHistory(&p.history);
+}
+
+void ParticleFilter::reset() {
+  for (auto& p : particles_) releaseHistory(&p.history);
+  particles_.assign(static_cast<size_t>(options_.particles), Particle());
+  for (auto& p : particles_) p.map = OccupancyGrid(options_.resolution);
+  last_odom_.reset();
+  initialized_ = false;
+  scan_count_ = 0;
+  best_ = 0;
+  neff_ = static_cast<double>(options_.particles);
+}
+
+UpdateResult ParticleFilter::addScan(const LaserScan& scan, const LaserMount& mount, double stamp,
+                                     const std::optional<Pose2D>& odom) {
+  ScanPoints points;
+  const ScanStatus status = convertScan(scan, mount, options_.scan, &points);
+  if (status != ScanStatus::kOk) {
+    UpdateResult r;
+    r.status = status;
+    r.neff = neff_;
+    return r;
+  }
+  return addPoints(points, stamp, odom);
+}
+
+UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
+                                       const std::optional<Pose2D>& odom_in) {
+  UpdateResult result;
+  const std::optional<Pose2D> odom = options_.use_odom ? odom_in : std::nullopt;
+  const int n = static_cast<int>(particles_.size());
+  // One seed per scan and particle: results do not depend on thread scheduling,
+  // and copies made by resampling draw different noise.
+  const uint64_t scan_seed = mixSeed(options_.seed ^ mixSeed(scan_count_ + 1));
+
+  if (!initialized_) {
+    pool_->parallelFor(n, [&](int i) {
+      Particle& p = particles_[i];
+      updateMap(points, p.pose, options_.map, &p.map);
+      p.history = std::make_shared<const TrajectoryNode>(TrajectoryNode{stamp, p.pose, nullptr});
+    });
+    initialized_ = true;
+    last_odom_ = odom;
+    ++scan_count_;
+    result.neff = neff_;
+    return result;
+  }
+
+  std::optional<Pose2D> delta;
+  if (odom && last_odom_) delta = last_odom_->between(*odom);
+  std::vector<int> iterations(n, 0);
+  pool_->parallelFor(n, [&](int i) {
+    Particle& p = particles_[i];
+    Rng rng(mixSeed(scan_seed + static_cast<uint64_t>(i)));
+    const Pose2D start = delta ? sampleMotion(p.pose, *delta, options_.motion, &rng) : p.pose;
+    const MatchResult m = matchScan(p.map, points.match, start, options_.matcher, &rng);
+    p.pose = m.pose;
+    p.last_fit = m.fit;
+    iterations[i] = m.iterations;
+    if (m.fit.valid())
+      p.log_weight -= m.fit.points * m.fit.normalized() / options_.likelihood_temperature;
+  });
+  for (int it : iterations) result.iterations += it;
+
+  std::vector<double> lw(n);
+  for (int i = 0; i < n; ++i) lw[i] = particles_[i].log_weight;
+  std::vector<double> w = normalizeLogWeights(lw);
+  neff_ = effectiveSampleSize(w);
+  result.neff = neff_;
+  best_ = static_cast<int>(std::max_element(w.begin(), w.end()) - w.begin());
+  if (n > 1 && neff_ < options_.resample_threshold * n) {
+    resample(&w, scan_seed);
+    result.resampled = true;
+  } else {
+    // Keep log-weights near zero so that long runs never lose precision.
+    const double top = particles_[best_].log_weight;
+    for (auto& p : particles_) p.log_weight -= top;
+  }
+
+  pool_->parallelFor(n, [&](int i) {
+    Particle& p = particles_[i];
+    updateMap(points, p.pose, options_.map, &p.map);
+    p.history = std::make_shared<const TrajectoryNode>(TrajectoryNode{stamp, p.pose, p.history});
+  });
+  last_odom_ = odom;
+  ++scan_count_;
+  return result;
+}
+
+void ParticleFilter::resample(std::vector<double>* weights, uint64_t scan_seed) {
+  Rng rng(mixSeed(scan_seed ^ 0x5245534D504C45ULL));
+  const std::vector<int> parents = lowVarianceResample(*weights, rng.uniform());
+  std::vector<Particle> next(parents.size());
+  int new_best = -1;
+  for (size_t m = 0; m < parents.size(); ++m) {
+    next[m] = particles_[parents[m]];  // shares tiles and history, copies nothing big
+    next[m].log_weight = 0.0;
+    if (new_best < 0 && parents[m] == best_) new_best = static_cast<int>(m);
+  }
+  for (auto& p : particles_) releaseHistory(&p.history);
+  particles_ = std::move(next);
+  best_ = std::max(new_best, 0);
+  neff_ = static_cast<double>(particles_.size());
+}
+
+std::vector<double> ParticleFilter::weights() const {
+  std::vector<double> lw(particles_.size());
+  for (size_t i = 0; i < lw.size(); ++i) lw[i] = particles_[i].log_weight;
+  return normalizeLogWeights(lw);
+}
+
+std::array<double, 9> ParticleFilter::covariance() const {
+  const std::vector<double> w = weights();
+  double mx = 0, my = 0, sc = 0, ss = 0;
+  for (size_t i = 0; i < w.size(); ++i) {
+    mx += w[i] * particles_[i].pose.x;
+    my += w[i] * particles_[i].pose.y;
+    sc += w[i] * std::cos(particles_[i].pose.theta);
+    ss += w[i] * std::sin(particles_[i].pose.theta);
+  }
+  const double mt = std::atan2(ss, sc);
+  std::array<double, 9> c{};
+  for (size_t i = 0; i < w.size(); ++i) {
+    const double d[3] = {particles_[i].pose.x - mx, particles_[i].pose.y - my,
+                         normalizeAngle(particles_[i].pose.theta - mt)};
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) c[r * 3 + k] += w[i] * d[r] * d[k];
+  }
+  return c;
+}
+
+std::vector<StampedPose> ParticleFilter::bestTrajectory() const {
+  std::vector<StampedPose> out;
+  for (const TrajectoryNode* n = particles_[best_].history.get(); n; n = n->parent.get())
+    out.push_back({n->stamp, n->pose});
+  std::reverse(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace minor

@@ -1,0 +1,99 @@
+#include "minor/scan_matcher.h"
+
+#include <algorithm>
+
+namespace minor {
+
+namespace {
+
+// The climb's state, carried from the coarse stage into the fine one.
+struct Climb {
+  Pose2D pose;
+  ScanFit fit;
+  double sigma_xy, sigma_theta;
+  int halvings = 0;
+  int failures = 0;
+  int iterations = 0;
+  int improvements = 0;
+};
+
+// TinySLAM's random-mutation hill climbing on `score` until `budget` mutations
+// have been tried in all or the schedule reaches `last_halving` and then fails a
+// whole run (`stop` is true then: the search has converged).
+template <typename Score>
+bool climb(const Score& score, const ScanMatcherOptions& o, int budget, int last_halving,
+           Rng* rng, Climb* c) {
+  while (c->iterations < budget) {
+    Pose2D candidate = c->pose;
+    // Alternate translation and rotation mutations: a wild turn would otherwise
+    // spoil most good shifts while the rotation sigma is still large.
+    const int kind = o.split_mutations ? c->iterations % 3 : 2;
+    if (kind != 1) {
+      candidate.x += rng->normal(c->sigma_xy);
+      candidate.y += rng->normal(c->sigma_xy);
+    }
+    if (kind != 0) candidate.theta = normalizeAngle(candidate.theta + rng->normal(c->sigma_theta));
+    const ScanFit fit = score(candidate);
+    ++c->iterations;
+    if (fit.betterThan(c->fit)) {
+      c->pose = candidate;  // best = current, as the report's Algorithm 4 intends
+      c->fit = fit;
+      ++c->improvements;
+      c->failures = 0;
+      continue;
+    }
+    if (o.failures_before_halving <= 0 || ++c->failures < o.failures_before_halving) continue;
+    c->failures = 0;
+    if (c->halvings >= last_halving) return true;
+    c->sigma_xy *= 0.5;
+    c->sigma_theta *= 0.5;
+    ++c->halvings;
+  }
+  return false;
+}
+
+}  // namespace
+
+MatchResult matchScan(const OccupancyGrid& grid, const std::vector<Point2D>& points,
+                      const Pose2D& start, const ScanMatcherOptions& options, Rng* rng) {
+  MatchResult result;
+  result.pose = start;
+  result.fit = scoreScan(grid, points, start);
+  if (!result.fit.valid()) return result;
+
+  Climb c;
+  c.pose = start;
+  c.sigma_xy = options.sigma_xy;
+  c.sigma_theta = options.sigma_theta;
+  const int coarse_halvings = std::min(options.coarse_halvings, options.max_halvings);
+  if (coarse_halvings > 0 && options.coarse_iterations > 0) {
+    // Coarse stage: the first levels of the schedule climb the dilated map,
+    // whose wide basin pulls in starts a few cells off.
+    const int stride = std::max(1, options.coarse_point_stride);
+    auto coarse = [&](const Pose2D& p) { return scoreScanCoarse(grid, points, p, stride); };
+    c.fit = coarse(start);
+    climb(coarse, options, std::min(options.coarse_iterations, options.max_iterations),
+          coarse_halvings - 1, rng, &c);
+    c.halvings = coarse_halvings;
+    c.sigma_xy = options.sigma_xy / (1 << coarse_halvings);
+    c.sigma_theta = options.sigma_theta / (1 << coarse_halvings);
+    c.failures = 0;
+    c.fit = scoreScan(grid, points, c.pose);
+    // Never end worse than the start.
+    if (!c.fit.betterThan(result.fit)) {
+      c.pose = start;
+      c.fit = result.fit;
+    }
+  } else {
+    c.fit = result.fit;
+  }
+  auto fine = [&](const Pose2D& p) { return scoreScan(grid, points, p); };
+  climb(fine, options, options.max_iterations, options.max_halvings, rng, &c);
+  result.pose = c.pose;
+  result.fit = c.fit;
+  result.iterations = c.iterations;
+  result.improvements = c.improvements;
+  return result;
+}
+
+}  // namespace minor

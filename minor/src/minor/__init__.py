@@ -1,0 +1,1 @@
+"""minor: PF-TinySLAM tools in Python (simulator, evaluation, map files)."""

@@ -1,0 +1,38 @@
+#include "map_files.h"
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace minor {
+
+namespace {
+
+std::string expandHome(const std::string& path) {
+  if (path.size() > 1 && path[0] == '~' && path[1] == '/') {
+    const char* home = std::getenv("HOME");
+    if (home) return std::string(home) + path.substr(1);
+  }
+  return path;
+}
+
+}  // namespace
+
+bool saveMapFiles(const DenseMap& map, const std::string& base_in,
+                  const std::vector<std::pair<double, double>>& trajectory, std::string* message) {
+  const std::string base = expandHome(base_in);
+  std::error_code ec;
+  const std::filesystem::path parent = std::filesystem::path(base).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  std::string err;
+  if (!saveMapServerFiles(map, base, SaveThresholds(), &err) ||
+      !savePng(map, base + ".png", trajectory, &err) ||
+      !saveRawGrid(map, base + ".minorgrid", &err)) {
+    *message = err;
+    return false;
+  }
+  *message = "map saved to " + base + ".{pgm,yaml,png,minorgrid} (" + std::to_string(map.width) +
+             "x" + std::to_string(map.height) + " cells)";
+  return true;
+}
+
+}  // namespace minor

@@ -1,0 +1,19 @@
+// Saving a map the way users expect: map_server PGM + YAML, a PNG, and the
+// lossless 16-bit grid, side by side at one base path.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "minor/map_export.h"
+
+namespace minor {
+
+/// Writes base.pgm, base.yaml, base.png (with the trajectory drawn, if given) and
+/// base.minorgrid; creates the parent folder. `message` says what was written or
+/// what failed.
+bool saveMapFiles(const DenseMap& map, const std::string& base,
+                  const std::vector<std::pair<double, double>>& trajectory, std::string* message);
+
+}  // namespace minor

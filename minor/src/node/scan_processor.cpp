@@ -1,0 +1,84 @@
+#include "scan_processor.h"
+
+#include <cmath>
+
+#include <tf2/exceptions.h>
+
+#include "msg_conversion.h"
+
+namespace minor {
+
+ScanProcessor::ScanProcessor(const NodeParams& params)
+    : params_(params), filter_(params.slam), using_odom_(params.slam.use_odom) {}
+
+void ScanProcessor::reset() {
+  filter_.reset();
+  map_to_odom_ = Pose2D();
+  last_update_odom_.reset();
+  last_stamp_ = -1.0;
+}
+
+ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan,
+                                              const tf2::BufferCore& tf) {
+  message_.clear();
+  const double stamp = scan.header.stamp.toSec();
+  if (last_stamp_ >= 0.0 && stamp < last_stamp_) {
+    if (stamp < last_stamp_ - 1.0) {
+      message_ = "time went backwards by " + std::to_string(last_stamp_ - stamp) +
+                 " s (bag restarted?); resetting the map";
+      reset();
+      return Outcome::kTimeJump;
+    }
+    message_ = "scan older than the last processed one; dropped";
+    return Outcome::kOutOfOrder;
+  }
+
+  const ros::Time t = scan.header.stamp;
+  geometry_msgs::TransformStamped base_to_laser;
+  try {
+    base_to_laser = tf.lookupTransform(params_.base_frame, scan.header.frame_id, t);
+  } catch (const tf2::TransformException& e) {
+    message_ = "no transform from " + params_.base_frame + " to scan frame '" +
+               scan.header.frame_id + "': " + e.what();
+    return Outcome::kNoTransform;
+  }
+
+  std::optional<Pose2D> odom;
+  if (params_.slam.use_odom) {
+    try {
+      odom = poseFromTransform(tf.lookupTransform(params_.odom_frame, params_.base_frame, t).transform);
+      using_odom_ = true;
+    } catch (const tf2::TransformException& e) {
+      if (tf._frameExists(params_.odom_frame)) {
+        message_ = "no transform from " + params_.odom_frame + " to " + params_.base_frame +
+                   " at the scan stamp: " + e.what();
+        return Outcome::kNoTransform;
+      }
+      using_odom_ = false;  // no odometry at all: map on scans alone
+    }
+  }
+
+  if (odom && last_update_odom_ && filter_.initialized()) {
+    const Pose2D d = last_update_odom_->between(*odom);
+    const bool moved = std::hypot(d.x, d.y) >= params_.minimum_travel_distance ||
+                       std::abs(d.theta) >= params_.minimum_travel_heading;
+    if (!moved) {
+      last_stamp_ = stamp;
+      return Outcome::kSkipped;
+    }
+  }
+
+  const LaserMount mount = mountFromTransform(base_to_laser.transform);
+  last_update_ = filter_.addScan(fromMsg(scan), mount, stamp, odom);
+  if (last_update_.status != ScanStatus::kOk) {
+    message_ = std::string("scan rejected: ") + toString(last_update_.status);
+    return Outcome::kRejected;
+  }
+  last_stamp_ = stamp;
+  if (odom) last_update_odom_ = odom;
+  const Pose2D best = filter_.bestPose();
+  map_to_odom_ = odom ? best.compose(odom->inverse()) : best;
+  return Outcome::kProcessed;
+}
+
+}  // namespace minor

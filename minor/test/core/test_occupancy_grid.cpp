@@ -1,0 +1,98 @@
+#include <gtest/gtest.h>
+
+#include "minor/map_export.h"
+#include "minor/occupancy_grid.h"
+
+using minor::kCellUnknown;
+using minor::OccupancyGrid;
+
+TEST(OccupancyGrid, StartsUnknownAndUnobserved) {
+  OccupancyGrid g(0.05);
+  EXPECT_EQ(g.value(0, 0), kCellUnknown);
+  EXPECT_EQ(g.value(-100000, 77777), kCellUnknown);
+  EXPECT_FALSE(g.observed(3, 3));
+  EXPECT_EQ(g.tileCount(), 0u);
+}
+
+TEST(OccupancyGrid, CellIndexIsAFloor) {
+  OccupancyGrid g(0.05);
+  EXPECT_EQ(g.cellIndex(0.0), 0);
+  EXPECT_EQ(g.cellIndex(0.049), 0);
+  EXPECT_EQ(g.cellIndex(0.051), 1);
+  EXPECT_EQ(g.cellIndex(-0.001), -1);
+  EXPECT_EQ(g.cellIndex(-0.051), -2);
+  EXPECT_EQ(g.cellIndex(-120.0), -2400);
+}
+
+TEST(OccupancyGrid, GrowthKeepsCellsAtTheirWorldCoordinates) {
+  OccupancyGrid g(0.05);
+  *g.mutableCell(2, 3) = 111;
+  *g.mutableCell(-1, -1) = 222;
+  // Grow far in every direction.
+  *g.mutableCell(5000, 7) = 333;
+  *g.mutableCell(-4000, -3000) = 444;
+  *g.mutableCell(10, 6000) = 555;
+  EXPECT_EQ(g.value(2, 3), 111);
+  EXPECT_EQ(g.value(-1, -1), 222);
+  EXPECT_EQ(g.value(5000, 7), 333);
+  EXPECT_EQ(g.value(-4000, -3000), 444);
+  EXPECT_EQ(g.value(10, 6000), 555);
+  EXPECT_TRUE(g.observed(2, 3));
+  EXPECT_FALSE(g.observed(2, 4));
+  EXPECT_EQ(g.value(2, 4), kCellUnknown);
+  // Only touched tiles are allocated, however large the box.
+  EXPECT_EQ(g.tileCount(), 5u);
+}
+
+TEST(OccupancyGrid, CopyOnWrite) {
+  OccupancyGrid a(0.05);
+  for (int x = 0; x < 200; ++x) *a.mutableCell(x, 0) = 1000;  // 4 tiles
+  OccupancyGrid b = a;
+  EXPECT_EQ(a.sharedTileCount(), 4u);
+  EXPECT_TRUE(b.sharesTileWith(a, 10, 0));
+  *b.mutableCell(10, 0) = 7;
+  EXPECT_EQ(a.value(10, 0), 1000);  // the original is untouched
+  EXPECT_EQ(b.value(10, 0), 7);
+  EXPECT_FALSE(b.sharesTileWith(a, 10, 0));
+  EXPECT_TRUE(b.sharesTileWith(a, 150, 0));  // untouched tiles stay shared
+  EXPECT_EQ(a.sharedTileCount(), 3u);
+  // A tile only one grid holds is written in place.
+  const minor::Tile* before = b.tile(10, 0);
+  *b.mutableCell(11, 0) = 8;
+  EXPECT_EQ(b.tile(10, 0), before);
+}
+
+TEST(MapExport, OccupancyValuesAndBounds) {
+  OccupancyGrid g(0.1);
+  *g.mutableCell(5, 5) = minor::kCellOccupied;
+  *g.mutableCell(6, 5) = minor::kCellFree;
+  *g.mutableCell(7, 8) = minor::kCellUnknown;
+  const minor::DenseMap m = minor::exportGrid(g);
+  EXPECT_EQ(m.width, 3);
+  EXPECT_EQ(m.height, 4);
+  EXPECT_NEAR(m.origin_x, 0.5, 1e-12);
+  EXPECT_NEAR(m.origin_y, 0.5, 1e-12);
+  EXPECT_EQ(m.occupancy[0], 100);
+  EXPECT_EQ(m.occupancy[1], 0);
+  EXPECT_EQ(m.occupancy[2], -1);            // never observed
+  EXPECT_EQ(m.occupancy[3 * 3 + 2], 50);    // observed at the midpoint
+}
+
+TEST(MapExport, RawGridRoundTripIsLossless) {
+  OccupancyGrid g(0.05);
+  for (int i = -70; i < 90; ++i) *g.mutableCell(i, i / 3) = static_cast<uint16_t>(i * 300 + 30000);
+  *g.mutableCell(0, 40) = 0;
+  const minor::DenseMap m = minor::exportGrid(g);
+  const std::string path = ::testing::TempDir() + "/grid.minorgrid";
+  std::string err;
+  ASSERT_TRUE(minor::saveRawGrid(m, path, &err)) << err;
+  minor::DenseMap back;
+  ASSERT_TRUE(minor::loadRawGrid(path, &back, &err)) << err;
+  EXPECT_EQ(back.width, m.width);
+  EXPECT_EQ(back.height, m.height);
+  EXPECT_EQ(back.origin_x, m.origin_x);
+  EXPECT_EQ(back.raw, m.raw);
+  EXPECT_EQ(back.observed, m.observed);
+  EXPECT_EQ(back.occupancy, m.occupancy);
+  EXPECT_FALSE(minor::loadRawGrid(path + ".missing", &back, &err));
+}

@@ -1,0 +1,223 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "minor/map_export.h"
+#include "minor/particle_filter.h"
+#include "minor/synthetic_world.h"
+
+using namespace minor;
+
+namespace {
+
+// A 9 m x 7 m room with furniture; the robot drives a loop through it.
+SyntheticWorld houseWorld() {
+  SyntheticWorld w;
+  w.addPolygon({{-4.0, -3.0}, {5.0, -3.0}, {5.0, 4.0}, {-4.0, 4.0}});
+  w.addBox(0.5, 0.5, 0.6, 0.4);
+  w.addBox(-2.5, 2.5, 0.3, 0.3);
+  w.addBox(3.5, -1.8, 0.4, 0.3);
+  w.addBox(3.0, 2.7, 0.5, 0.2);
+  w.addSegment({-4.0, 1.0}, {-2.8, 1.0});
+  return w;
+}
+
+struct SimRun {
+  std::vector<Pose2D> truth;
+  std::vector<Pose2D> odom;
+  std::vector<LaserScan> scans;
+};
+
+// A loop around the central box at ~0.2 m/s, 5 Hz scans, noisy wheel odometry.
+SimRun makeRun(const SyntheticWorld& w, int steps, uint64_t seed) {
+  SimRun run;
+  Rng rng(seed);
+  Pose2D truth(-2.0, -1.5, 0.0), odom = truth;
+  odom = Pose2D();  // odometry starts at zero wherever the robot is
+  const double dt = 0.2;
+  for (int i = 0; i < steps; ++i) {
+    run.truth.push_back(truth);
+    run.odom.push_back(odom);
+    run.scans.push_back(w.scan(truth, 360, -kPi, kPi / 180, 0.12, 3.5, 0.01, &rng));
+    // Steer around the rectangle (-2,-1.5) .. (3,2.2).
+    const double v = 0.2;
+    double omega = 0.0;
+    const bool corner = (truth.x > 2.7 && truth.theta < 1.4 && truth.theta > -0.2) ||
+                        (truth.y > 1.9 && truth.theta < 3.0 && truth.theta > 1.2) ||
+                        (truth.x < -1.7 && std::abs(truth.theta) > 2.9) ||
+                        (truth.y < -1.2 && truth.theta < -1.3 && truth.theta > -2.0);
+    if (corner) omega = 0.8;
+    const Pose2D step(v * dt, 0.0, omega * dt);
+    truth = truth.compose(step);
+    // Odometry: 3 % scale error on translation, 4 % on rotation, plus jitter.
+    const Pose2D noisy(step.x * 1.03 + rng.normal(0.003), rng.normal(0.002),
+                       step.theta * 1.04 + rng.normal(0.004));
+    odom = odom.compose(noisy);
+  }
+  return run;
+}
+
+SlamOptions testOptions(int threads) {
+  SlamOptions o;
+  o.particles = 8;
+  o.threads = threads;
+  o.seed = 11;
+  o.scan.match_point_spacing = 0.05;
+  return o;
+}
+
+double ate(const std::vector<StampedPose>& est, const SimRun& run) {
+  // The map frame is the robot's start pose.
+  const Pose2D start = run.truth.front();
+  double sq = 0.0;
+  for (size_t i = 0; i < est.size(); ++i) {
+    const Pose2D t = start.between(run.truth[i]);
+    sq += std::pow(est[i].pose.x - t.x, 2) + std::pow(est[i].pose.y - t.y, 2);
+  }
+  return std::sqrt(sq / est.size());
+}
+
+std::vector<StampedPose> runFilter(ParticleFilter* pf, const SimRun& run, bool use_odom) {
+  for (size_t i = 0; i < run.scans.size(); ++i) {
+    const UpdateResult r = pf->addScan(run.scans[i], LaserMount(), 0.2 * i,
+                                       use_odom ? std::optional<Pose2D>(run.odom[i]) : std::nullopt);
+    EXPECT_EQ(r.status, ScanStatus::kOk);
+  }
+  return pf->bestTrajectory();
+}
+
+// Share of world-wall sample points whose cell (or a neighbour) the map marks occupied.
+double wallRecall(const ParticleFilter& pf, const SyntheticWorld& w, const Pose2D& start) {
+  const OccupancyGrid& g = pf.best().map;
+  int seen = 0, hit = 0;
+  for (const auto& s : w.segments()) {
+    const double len = std::hypot(s.b.x - s.a.x, s.b.y - s.a.y);
+    for (double t = 0; t <= len; t += 0.05) {
+      const Point2D wp = {s.a.x + (s.b.x - s.a.x) * t / len, s.a.y + (s.b.y - s.a.y) * t / len};
+      const Point2D mp = start.inverse().transform(wp);
+      const int cx = g.cellIndex(mp.x), cy = g.cellIndex(mp.y);
+      if (!g.observed(cx, cy)) continue;
+      ++seen;
+      bool occ = false;
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy) occ |= occupancyPercent(g.value(cx + dx, cy + dy)) >= 65;
+      hit += occ;
+    }
+  }
+  return seen ? static_cast<double>(hit) / seen : 0.0;
+}
+
+}  // namespace
+
+TEST(ParticleFilter, TracksTheTruePathWithNoisyOdometry) {
+  const SyntheticWorld w = houseWorld();
+  const SimRun run = makeRun(w, 300, 3);
+  ParticleFilter pf(testOptions(2));
+  const auto est = runFilter(&pf, run, true);
+  ASSERT_EQ(est.size(), run.scans.size());
+  EXPECT_LT(ate(est, run), 0.05);
+  EXPECT_GT(wallRecall(pf, w, run.truth.front()), 0.9);
+  EXPECT_GT(pf.neff(), 0.0);
+  EXPECT_EQ(pf.particles().size(), 8u);
+}
+
+TEST(ParticleFilter, TracksWithoutOdometry) {
+  const SyntheticWorld w = houseWorld();
+  const SimRun run = makeRun(w, 300, 4);
+  SlamOptions o = testOptions(2);
+  o.use_odom = false;
+  ParticleFilter pf(o);
+  const auto est = runFilter(&pf, run, false);
+  EXPECT_LT(ate(est, run), 0.05);
+}
+
+TEST(ParticleFilter, BitIdenticalAcrossRunsAndThreadCounts) {
+  const SyntheticWorld w = houseWorld();
+  const SimRun run = makeRun(w, 80, 5);
+  ParticleFilter a(testOptions(1)), b(testOptions(2)), c(testOptions(2));
+  const auto ta = runFilter(&a, run, true), tb = runFilter(&b, run, true), tc = runFilter(&c, run, true);
+  ASSERT_EQ(ta.size(), tb.size());
+  for (size_t i = 0; i < ta.size(); ++i) {
+    EXPECT_EQ(ta[i].pose.x, tb[i].pose.x);
+    EXPECT_EQ(ta[i].pose.theta, tb[i].pose.theta);
+    EXPECT_EQ(tb[i].pose.y, tc[i].pose.y);
+  }
+  EXPECT_EQ(exportGrid(a.best().map).raw, exportGrid(b.best().map).raw);
+  for (size_t i = 0; i < a.particles().size(); ++i)
+    EXPECT_EQ(a.particles()[i].pose.x, b.particles()[i].pose.x);
+}
+
+TEST(ParticleFilter, BadScansLeaveTheStateUnchanged) {
+  const SyntheticWorld w = houseWorld();
+  const SimRun run = makeRun(w, 20, 6);
+  ParticleFilter pf(testOptions(2));
+  runFilter(&pf, run, true);
+  const auto before_traj = pf.bestTrajectory();
+  const auto before_map = exportGrid(pf.best().map).raw;
+  const size_t before_count = pf.scanCount();
+
+  std::vector<LaserScan> bad;
+  LaserScan s = run.scans.back();
+  s.ranges.clear();
+  bad.push_back(s);  // zero beams
+  s = run.scans.back();
+  s.ranges.assign(s.ranges.size(), std::numeric_limits<float>::quiet_NaN());
+  bad.push_back(s);  // no valid beam
+  s = run.scans.back();
+  s.angle_increment = std::numeric_limits<double>::quiet_NaN();
+  bad.push_back(s);  // NaN field
+  s = run.scans.back();
+  s.ranges.resize(100);
+  bad.push_back(s);  // sizes disagree
+  const ScanStatus expect[] = {ScanStatus::kEmpty, ScanStatus::kNoValidBeam,
+                               ScanStatus::kBadGeometry, ScanStatus::kSizeMismatch};
+  for (size_t i = 0; i < bad.size(); ++i) {
+    const UpdateResult r = pf.addScan(bad[i], LaserMount(), 100.0, run.odom.back());
+    EXPECT_EQ(r.status, expect[i]);
+  }
+  EXPECT_EQ(pf.scanCount(), before_count);
+  EXPECT_EQ(exportGrid(pf.best().map).raw, before_map);
+  ASSERT_EQ(pf.bestTrajectory().size(), before_traj.size());
+  EXPECT_EQ(pf.bestTrajectory().back().pose.x, before_traj.back().pose.x);
+}
+
+TEST(ParticleFilter, ResamplingSharesTilesInsteadOfCopyingMaps) {
+  const SyntheticWorld w = houseWorld();
+  const SimRun run = makeRun(w, 60, 7);
+  SlamOptions o = testOptions(2);
+  o.resample_threshold = 1.01;  // resample after every scan
+  ParticleFilter pf(o);
+  runFilter(&pf, run, true);
+  size_t shared = 0, total = 0;
+  for (const Particle& p : pf.particles()) {
+    shared += p.map.sharedTileCount();
+    total += p.map.tileCount();
+  }
+  EXPECT_GT(total, 0u);
+  EXPECT_GT(static_cast<double>(shared) / total, 0.3);
+}
+
+TEST(ParticleFilter, ResetForgetsTheMap) {
+  const SyntheticWorld w = houseWorld();
+  const SimRun run = makeRun(w, 10, 8);
+  ParticleFilter pf(testOptions(1));
+  runFilter(&pf, run, true);
+  EXPECT_TRUE(pf.initialized());
+  pf.reset();
+  EXPECT_FALSE(pf.initialized());
+  EXPECT_EQ(pf.best().map.tileCount(), 0u);
+  EXPECT_EQ(pf.bestPose().x, 0.0);
+}
+
+TEST(ParticleFilter, CovarianceReflectsTheCloud) {
+  const SyntheticWorld w = houseWorld();
+  const SimRun run = makeRun(w, 30, 9);
+  ParticleFilter pf(testOptions(2));
+  runFilter(&pf, run, true);
+  const auto c = pf.covariance();
+  EXPECT_GE(c[0], 0.0);
+  EXPECT_GE(c[4], 0.0);
+  EXPECT_GE(c[8], 0.0);
+  EXPECT_NEAR(c[1], c[3], 1e-15);
+  EXPECT_LT(c[0], 0.05);
+}
