@@ -87,10 +87,12 @@ install(DIRECTORY include/${PROJECT_NAME}/
 # --- Python executables, and the package's data ---
 catkin_install_python(PROGRAMS
   scripts/autodrive
+  scripts/demo_recorder
   scripts/benchmark_sim
   scripts/evaluate
   scripts/make_world_maps
   scripts/sim_node
+  scripts/static_transform
   scripts/teleop_keyboard
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )

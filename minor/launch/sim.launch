@@ -7,8 +7,8 @@
   <arg name="scan_rate" default="5.0" doc="LDS-01 scan rate (Hz)"/>
   <arg name="angle_convention" default="report" doc="report (first beam at -pi) or driver (0..2pi)"/>
   <arg name="no_echo" default="zero" doc="no-echo beams as the real driver (zero) or Gazebo (inf)"/>
-  <arg name="odom_noise_trans" default="0.03" doc="odometry translation slip (fraction of distance)"/>
-  <arg name="odom_noise_rot" default="0.03" doc="odometry rotation slip (fraction of rotation)"/>
+  <arg name="odom_noise_trans" default="0.03" doc="odometry translation slip: std = k sqrt(distance) (m/sqrt(m))"/>
+  <arg name="odom_noise_rot" default="0.03" doc="odometry rotation slip: std = k sqrt(rotation) (rad/sqrt(rad))"/>
   <arg name="seed" default="-1" doc="random seed of the noise (-1: random)"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>

@@ -24,6 +24,6 @@
   </node>
 
   <!-- The report's static map -> map1 transform (identity). -->
-  <node pkg="tf2_ros" type="static_transform_publisher" name="map_to_map1"
+  <node pkg="minor" type="static_transform" name="map_to_map1"
         args="0 0 0 0 0 0 $(arg map_frame) map1"/>
 </launch>

@@ -1,0 +1,41 @@
+<!-- Headless demo: simulator on simulated time + autodrive around the world's
+     route + PF-TinySLAM, then the map, trajectory and a scored report in `out`. -->
+<launch>
+  <arg name="world" default="turtlebot3_world" doc="simulated world (see sim.launch)"/>
+  <arg name="out" default="$(env HOME)/minor_demo" doc="output folder"/>
+  <arg name="particles" default="10" doc="number of particles"/>
+  <arg name="use_odom" default="true" doc="use odometry; false maps on scans alone"/>
+  <arg name="speed" default="3.0" doc="simulated seconds per wall second"/>
+  <arg name="loops" default="1" doc="laps of the route"/>
+  <arg name="seed" default="1" doc="simulator noise seed"/>
+  <arg name="params" default="$(find minor)/config/slam.yaml" doc="YAML file of node parameters"/>
+  <arg name="record" default="false" doc="also record a bag to out/run.bag"/>
+
+  <include file="$(find minor)/launch/sim.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="use_sim_time" value="true"/>
+    <arg name="speed" value="$(arg speed)"/>
+    <arg name="seed" value="$(arg seed)"/>
+  </include>
+
+  <include file="$(find minor)/launch/slam_only.launch">
+    <arg name="use_odom" value="$(arg use_odom)"/>
+    <arg name="particles" value="$(arg particles)"/>
+    <arg name="params" value="$(arg params)"/>
+    <arg name="map_file" value="$(arg out)/map"/>
+  </include>
+
+  <node pkg="minor" type="autodrive" name="autodrive" output="screen">
+    <param name="world" value="$(arg world)"/>
+    <param name="loops" value="$(arg loops)"/>
+    <param name="shutdown_when_done" value="true"/>
+  </node>
+
+  <node pkg="minor" type="demo_recorder" name="demo_recorder" output="screen" required="true">
+    <param name="world" value="$(arg world)"/>
+    <param name="out_dir" value="$(arg out)"/>
+  </node>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="record"
+        args="-O $(arg out)/run.bag /scan /tf /tf_static /odom /ground_truth/odom /clock"/>
+</launch>

@@ -1,0 +1,6 @@
+image: room_map.pgm
+resolution: 0.050000
+origin: [-3.025000, -2.525000, 0.000000]
+negate: 0
+occupied_thresh: 0.650
+free_thresh: 0.196
