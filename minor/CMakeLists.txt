@@ -75,7 +75,7 @@ target_link_libraries(slam_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 add_executable(slam_offline src/node/slam_offline.cpp)
 target_link_libraries(slam_offline ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros benchmark_core slam_node slam_offline
+install(TARGETS benchmark_core ${PROJECT_NAME}_core ${PROJECT_NAME}_ros slam_node slam_offline
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

@@ -39,8 +39,8 @@
   <exec_depend condition="$ROS_PYTHON_VERSION == 3">python3-yaml</exec_depend>
   <exec_depend condition="$ROS_PYTHON_VERSION == 3">python3-matplotlib</exec_depend>
 
-  <build_depend>roslaunch</build_depend>
   <exec_depend>roslaunch</exec_depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>

@@ -10,7 +10,8 @@ namespace {
 std::string expandHome(const std::string& path) {
   if (path.size() > 1 && path[0] == '~' && path[1] == '/') {
     const char* home = std::getenv("HOME");
-    if (home) return std::string(home) + path.substr(1);
+    if (home)
+      return std::string(home) + path.substr(1);
   }
   return path;
 }
@@ -22,7 +23,8 @@ bool saveMapFiles(const DenseMap& map, const std::string& base_in,
   const std::string base = expandHome(base_in);
   std::error_code ec;
   const std::filesystem::path parent = std::filesystem::path(base).parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  if (!parent.empty())
+    std::filesystem::create_directories(parent, ec);
   std::string err;
   if (!saveMapServerFiles(map, base, SaveThresholds(), &err) ||
       !savePng(map, base + ".png", trajectory, &err) ||

@@ -22,7 +22,8 @@ namespace {
 
 tf2::Matrix3x3 rotation(const geometry_msgs::Quaternion& q) {
   tf2::Quaternion tq(q.x, q.y, q.z, q.w);
-  if (tq.length2() < 1e-12) tq = tf2::Quaternion::getIdentity();
+  if (tq.length2() < 1e-12)
+    tq = tf2::Quaternion::getIdentity();
   tq.normalize();
   return tf2::Matrix3x3(tq);
 }

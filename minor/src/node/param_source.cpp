@@ -10,7 +10,8 @@ double RosParamSource::get(const std::string& name, double fallback) const {
   double v = fallback;
   if (!nh_.getParam(name, v)) {
     int i = 0;
-    if (nh_.getParam(name, i)) v = i;  // `particles: 30` style integers for doubles
+    if (nh_.getParam(name, i))
+      v = i;  // `particles: 30` style integers for doubles
   }
   return v;
 }
@@ -37,7 +38,8 @@ namespace {
 
 std::string trim(const std::string& s) {
   const size_t a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
+  if (a == std::string::npos)
+    return "";
   const size_t b = s.find_last_not_of(" \t\r");
   return s.substr(a, b - a + 1);
 }
@@ -62,9 +64,12 @@ bool MapParamSource::loadYaml(const std::string& path, std::string* error) {
     ++number;
     // Strip comments outside quotes (our config files keep values simple).
     const size_t hash = line.find(" #");
-    if (hash != std::string::npos) line = line.substr(0, hash);
-    if (!line.empty() && line[0] == '#') continue;
-    if (trim(line).empty() || trim(line) == "---") continue;
+    if (hash != std::string::npos)
+      line = line.substr(0, hash);
+    if (!line.empty() && line[0] == '#')
+      continue;
+    if (trim(line).empty() || trim(line) == "---")
+      continue;
     if (line[0] == ' ' || line[0] == '\t') {
       *error = path + ":" + std::to_string(number) + ": nested values are not supported here";
       return false;
@@ -87,7 +92,8 @@ bool MapParamSource::loadYaml(const std::string& path, std::string* error) {
 
 double MapParamSource::get(const std::string& name, double fallback) const {
   const auto it = values_.find(name);
-  if (it == values_.end()) return fallback;
+  if (it == values_.end())
+    return fallback;
   char* end = nullptr;
   const double v = std::strtod(it->second.c_str(), &end);
   return end && *end == '\0' ? v : fallback;
@@ -95,7 +101,8 @@ double MapParamSource::get(const std::string& name, double fallback) const {
 
 int MapParamSource::get(const std::string& name, int fallback) const {
   const auto it = values_.find(name);
-  if (it == values_.end()) return fallback;
+  if (it == values_.end())
+    return fallback;
   char* end = nullptr;
   const long v = std::strtol(it->second.c_str(), &end, 10);
   return end && *end == '\0' ? static_cast<int>(v) : fallback;
@@ -103,11 +110,14 @@ int MapParamSource::get(const std::string& name, int fallback) const {
 
 bool MapParamSource::get(const std::string& name, bool fallback) const {
   const auto it = values_.find(name);
-  if (it == values_.end()) return fallback;
+  if (it == values_.end())
+    return fallback;
   std::string v = it->second;
   std::transform(v.begin(), v.end(), v.begin(), ::tolower);
-  if (v == "true" || v == "1" || v == "yes") return true;
-  if (v == "false" || v == "0" || v == "no") return false;
+  if (v == "true" || v == "1" || v == "yes")
+    return true;
+  if (v == "false" || v == "0" || v == "no")
+    return false;
   return fallback;
 }
 

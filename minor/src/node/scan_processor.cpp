@@ -46,7 +46,8 @@ ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan
   std::optional<Pose2D> odom;
   if (params_.slam.use_odom) {
     try {
-      odom = poseFromTransform(tf.lookupTransform(params_.odom_frame, params_.base_frame, t).transform);
+      odom = poseFromTransform(
+          tf.lookupTransform(params_.odom_frame, params_.base_frame, t).transform);
       using_odom_ = true;
     } catch (const tf2::TransformException& e) {
       if (tf._frameExists(params_.odom_frame)) {
@@ -75,7 +76,8 @@ ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan
     return Outcome::kRejected;
   }
   last_stamp_ = stamp;
-  if (odom) last_update_odom_ = odom;
+  if (odom)
+    last_update_odom_ = odom;
   const Pose2D best = filter_.bestPose();
   map_to_odom_ = odom ? best.compose(odom->inverse()) : best;
   return Outcome::kProcessed;

@@ -69,7 +69,8 @@ SlamNode::~SlamNode() {
     stop_ = true;
   }
   queue_cv_.notify_all();
-  if (worker_.joinable()) worker_.join();
+  if (worker_.joinable())
+    worker_.join();
   if (params_.save_map_on_exit) {
     std::string message;
     if (saveMap(&message))
@@ -81,7 +82,8 @@ SlamNode::~SlamNode() {
 
 void SlamNode::resetTargetFrames(bool with_odom) {
   std::vector<std::string> frames = {params_.base_frame};
-  if (with_odom) frames.push_back(params_.odom_frame);
+  if (with_odom)
+    frames.push_back(params_.odom_frame);
   scan_filter_->setTargetFrames(frames);
   odom_filter_active_ = with_odom;
 }
@@ -120,11 +122,13 @@ void SlamNode::workerLoop() {
     {
       std::unique_lock<std::mutex> lock(queue_mutex_);
       queue_cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
-      if (stop_) return;
+      if (stop_)
+        return;
       scan = queue_.front();
       queue_.pop_front();
     }
-    if (!paused_) handleScan(*scan);
+    if (!paused_)
+      handleScan(*scan);
   }
 }
 
@@ -168,7 +172,8 @@ void SlamNode::publishCloud(const ros::Time& stamp) {
   geometry_msgs::PoseArray cloud;
   cloud.header.frame_id = params_.map_frame;
   cloud.header.stamp = stamp;
-  for (const Particle& p : pf.particles()) cloud.poses.push_back(toPose(p.pose));
+  for (const Particle& p : pf.particles())
+    cloud.poses.push_back(toPose(p.pose));
   particles_pub_.publish(cloud);
 
   geometry_msgs::PoseWithCovarianceStamped pose;
@@ -177,7 +182,8 @@ void SlamNode::publishCloud(const ros::Time& stamp) {
   const auto c = pf.covariance();
   const int idx[3] = {0, 1, 5};  // x, y, yaw in the 6x6 covariance
   for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) pose.pose.covariance[idx[r] * 6 + idx[k]] = c[r * 3 + k];
+    for (int k = 0; k < 3; ++k)
+      pose.pose.covariance[idx[r] * 6 + idx[k]] = c[r * 3 + k];
   pose_pub_.publish(pose);
 
   if (trajectory_pub_.getNumSubscribers() > 0) {
@@ -227,7 +233,8 @@ bool SlamNode::exportMap(nav_msgs::OccupancyGrid* map) {
 void SlamNode::publishMap(const ros::TimerEvent&) {
   {
     std::lock_guard<std::mutex> lock(filter_mutex_);
-    if (!map_changed_ || !processor_.filter().initialized()) return;
+    if (!map_changed_ || !processor_.filter().initialized())
+      return;
   }
   nav_msgs::OccupancyGrid map;
   exportMap(&map);
@@ -293,7 +300,8 @@ void SlamNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   std::lock_guard<std::mutex> lock(filter_mutex_);
   const ParticleFilter& pf = processor_.filter();
   size_t tiles = 0;
-  for (const Particle& p : pf.particles()) tiles += p.map.tileCount();
+  for (const Particle& p : pf.particles())
+    tiles += p.map.tileCount();
   if (paused_)
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "paused");
   else if (scans_in_ == 0)

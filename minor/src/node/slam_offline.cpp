@@ -63,7 +63,8 @@ std::vector<minor::StampedPose> fullTrajectory(const std::vector<ScanRecord>& sc
       ++h;
       anchor_odom.reset();
     }
-    if (!anchor) continue;  // before the first processed scan
+    if (!anchor)
+      continue;  // before the first processed scan
     if (s.processed && std::abs(anchor->stamp - s.stamp) < 1e-9) {
       anchor_odom = s.odom;
       out.push_back(*anchor);
@@ -72,7 +73,8 @@ std::vector<minor::StampedPose> fullTrajectory(const std::vector<ScanRecord>& sc
     if (!anchor_odom) {
       // Find the odometry of the anchor's own scan.
       for (const ScanRecord& r : scans)
-        if (std::abs(r.stamp - anchor->stamp) < 1e-9) anchor_odom = r.odom;
+        if (std::abs(r.stamp - anchor->stamp) < 1e-9)
+          anchor_odom = r.odom;
     }
     if (anchor_odom && s.odom)
       out.push_back({s.stamp, anchor->pose.compose(anchor_odom->between(*s.odom))});
@@ -130,14 +132,16 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  for (const auto& kv : overrides) source.set(kv.first, kv.second);
+  for (const auto& kv : overrides)
+    source.set(kv.first, kv.second);
   minor::NodeParams params;
   const std::string bad = minor::loadParams(source, &params);
   {
     // Every name given must be a parameter we know: typos should not pass silently.
     std::set<std::string> known;
     minor::NodeParams probe;
-    minor::visitParams(probe, [&](const char* n, auto&, const char*, const char*) { known.insert(n); });
+    minor::visitParams(probe,
+                       [&](const char* n, auto&, const char*, const char*) { known.insert(n); });
     for (const auto& kv : source.values())
       if (!known.count(kv.first)) {
         std::cerr << "slam_offline: unknown parameter '" << kv.first << "'\n";
@@ -177,8 +181,9 @@ int main(int argc, char** argv) {
       if (!tf._frameExists(params.base_frame)) {
         std::string parent;
         if (tf._getParent(scan.header.frame_id, ros::Time(0), parent) && !parent.empty()) {
-          base_frame_note = "base_frame '" + params.base_frame + "' is not in the bag's tf; using '" +
-                            parent + "', the scan frame's parent";
+          base_frame_note = "base_frame '" + params.base_frame +
+                            "' is not in the bag's tf; using '" + parent +
+                            "', the scan frame's parent";
           params.base_frame = parent;
           std::cerr << "slam_offline: " << base_frame_note << "\n";
         }
@@ -187,7 +192,8 @@ int main(int argc, char** argv) {
     }
     ++n_scans;
     const double t = scan.header.stamp.toSec();
-    if (first_stamp < 0) first_stamp = t;
+    if (first_stamp < 0)
+      first_stamp = t;
     last_stamp = t;
     const auto outcome = processor->process(scan, tf);
     ScanRecord rec{t, outcome == minor::ScanProcessor::Outcome::kProcessed, std::nullopt};
@@ -204,11 +210,13 @@ int main(int argc, char** argv) {
         break;
       case minor::ScanProcessor::Outcome::kRejected:
         ++n_rejected;
-        if (n_rejected <= 5) std::cerr << "slam_offline: " << processor->message() << "\n";
+        if (n_rejected <= 5)
+          std::cerr << "slam_offline: " << processor->message() << "\n";
         break;
       case minor::ScanProcessor::Outcome::kNoTransform:
         ++n_notf;
-        if (n_notf <= 5) std::cerr << "slam_offline: " << processor->message() << "\n";
+        if (n_notf <= 5)
+          std::cerr << "slam_offline: " << processor->message() << "\n";
         break;
       case minor::ScanProcessor::Outcome::kTimeJump:
         std::cerr << "slam_offline: " << processor->message() << "\n";
@@ -233,12 +241,14 @@ int main(int argc, char** argv) {
     std::set<std::string> topics;
     {
       rosbag::View all(bag);
-      for (const rosbag::ConnectionInfo* c : all.getConnections()) topics.insert(c->topic);
+      for (const rosbag::ConnectionInfo* c : all.getConnections())
+        topics.insert(c->topic);
     }
     if (!topics.count(scan_topic) || (!topics.count("/tf") && !topics.count("/tf_static"))) {
       std::cerr << "slam_offline: " << path << " lacks the expected topics (" << scan_topic
                 << " of sensor_msgs/LaserScan and /tf or /tf_static); it has:";
-      for (const auto& t : topics) std::cerr << " " << t;
+      for (const auto& t : topics)
+        std::cerr << " " << t;
       std::cerr << "\n";
       return 2;
     }
@@ -246,14 +256,16 @@ int main(int argc, char** argv) {
     for (const rosbag::MessageInstance& m : view) {
       if (m.getTopic() == "/tf" || m.getTopic() == "/tf_static") {
         const auto msg = m.instantiate<tf2_msgs::TFMessage>();
-        if (!msg) continue;
+        if (!msg)
+          continue;
         const bool is_static = m.getTopic() == "/tf_static";
         for (const auto& t : msg->transforms) {
           try {
             tf.setTransform(t, "bag", is_static);
           } catch (const std::exception&) {
           }
-          if (!is_static) latest_tf = std::max(latest_tf, t.header.stamp.toSec());
+          if (!is_static)
+            latest_tf = std::max(latest_tf, t.header.stamp.toSec());
         }
       } else {
         const auto scan = m.instantiate<sensor_msgs::LaserScan>();
@@ -275,7 +287,8 @@ int main(int argc, char** argv) {
     processScan(*pending.front());
     pending.pop_front();
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (!processor || n_processed == 0) {
     std::cerr << "slam_offline: no scan could be processed (" << n_scans << " read, " << n_notf
               << " without tf, " << n_rejected << " rejected)\n";
@@ -287,7 +300,8 @@ int main(int argc, char** argv) {
   const auto history = pf.bestTrajectory();
   const auto traj = fullTrajectory(records, history);
   std::vector<std::pair<double, double>> xy;
-  for (const auto& p : traj) xy.emplace_back(p.pose.x, p.pose.y);
+  for (const auto& p : traj)
+    xy.emplace_back(p.pose.x, p.pose.y);
   std::string message;
   if (!minor::saveMapFiles(minor::exportGrid(pf.best().map), out_dir + "/map", xy, &message)) {
     std::cerr << "slam_offline: " << message << "\n";
@@ -298,10 +312,11 @@ int main(int argc, char** argv) {
     csv << "t,x,y,theta\n";
     char buf[256];
     for (const auto& p : traj) {
-      std::snprintf(buf, sizeof(buf), "%.6f,%.6f,%.6f,%.6f\n", p.stamp, p.pose.x, p.pose.y, p.pose.theta);
+      std::snprintf(buf, sizeof(buf), "%.6f,%.6f,%.6f,%.6f\n", p.stamp, p.pose.x, p.pose.y,
+                    p.pose.theta);
       csv << buf;
-      std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f 0 0 0 %.9f %.9f\n", p.stamp, p.pose.x, p.pose.y,
-                    std::sin(p.pose.theta / 2), std::cos(p.pose.theta / 2));
+      std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f 0 0 0 %.9f %.9f\n", p.stamp, p.pose.x,
+                    p.pose.y, std::sin(p.pose.theta / 2), std::cos(p.pose.theta / 2));
       tum << buf;
     }
   }

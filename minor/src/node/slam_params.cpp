@@ -30,14 +30,22 @@ std::string loadParams(const ParamSource& source, NodeParams* p) {
   p->slam.seed = static_cast<uint64_t>(p->seed);
   p->slam.matcher.sigma_theta = p->sigma_theta_deg * kPi / 180.0;
   std::ostringstream err;
-  if (p->slam.particles < 1) err << "particles must be >= 1; ";
-  if (p->slam.resolution <= 0.0) err << "resolution must be > 0; ";
-  if (p->slam.matcher.max_iterations < 0) err << "max_iterations must be >= 0; ";
-  if (p->slam.map.quality <= 0.0 || p->slam.map.quality > 1.0) err << "map_quality must be in (0, 1]; ";
-  if (p->slam.likelihood_temperature <= 0.0) err << "likelihood_temperature must be > 0; ";
-  if (p->transform_publish_period <= 0.0) err << "transform_publish_period must be > 0; ";
-  if (p->map_update_interval <= 0.0) err << "map_update_interval must be > 0; ";
-  if (p->scan_queue_size < 1) err << "scan_queue_size must be >= 1; ";
+  if (p->slam.particles < 1)
+    err << "particles must be >= 1; ";
+  if (p->slam.resolution <= 0.0)
+    err << "resolution must be > 0; ";
+  if (p->slam.matcher.max_iterations < 0)
+    err << "max_iterations must be >= 0; ";
+  if (p->slam.map.quality <= 0.0 || p->slam.map.quality > 1.0)
+    err << "map_quality must be in (0, 1]; ";
+  if (p->slam.likelihood_temperature <= 0.0)
+    err << "likelihood_temperature must be > 0; ";
+  if (p->transform_publish_period <= 0.0)
+    err << "transform_publish_period must be > 0; ";
+  if (p->map_update_interval <= 0.0)
+    err << "map_update_interval must be > 0; ";
+  if (p->scan_queue_size < 1)
+    err << "scan_queue_size must be >= 1; ";
   return err.str();
 }
 

@@ -16,11 +16,11 @@ struct NodeParams {
   std::string map_frame = "map";
   std::string odom_frame = "odom";
   std::string base_frame = "base_footprint";
-  double minimum_travel_distance = 0.0;  // m
-  double minimum_travel_heading = 0.0;   // rad
-  double map_update_interval = 2.0;      // s
+  double minimum_travel_distance = 0.0;    // m
+  double minimum_travel_heading = 0.0;     // rad
+  double map_update_interval = 2.0;        // s
   double transform_publish_period = 0.05;  // s
-  double transform_tolerance = 0.1;      // s
+  double transform_tolerance = 0.1;        // s
   int scan_queue_size = 2;
   double sigma_theta_deg = 20.0;
   std::string map_file = "minor_map";
@@ -50,7 +50,8 @@ void visitParams(NodeParams& p, F&& f) {
   f("hole_width", s.map.hole_width, "m", "width of TinySLAM's V-shaped hole around each hit");
   f("map_quality", s.map.quality, "", "blend factor alpha of a hit ray, 0..1");
   f("no_return_quality", s.map.no_return_quality, "", "blend factor of a no-return ray, 0..1");
-  f("max_range", s.scan.max_range, "m", "hits beyond this are used as free space only (0: range_max)");
+  f("max_range", s.scan.max_range, "m",
+    "hits beyond this are used as free space only (0: range_max)");
   f("no_return_clear_range", s.scan.no_return_clear_range, "m",
     "length of free space a no-return beam clears (0: none)");
   f("match_point_spacing", s.scan.match_point_spacing, "m",
@@ -69,7 +70,8 @@ void visitParams(NodeParams& p, F&& f) {
   f("map_update_interval", p.map_update_interval, "s", "period of map publication");
   f("transform_publish_period", p.transform_publish_period, "s", "period of the map->odom tf");
   f("transform_tolerance", p.transform_tolerance, "s", "how far the map->odom tf is future-dated");
-  f("scan_queue_size", p.scan_queue_size, "", "scans waiting for processing; older ones are dropped");
+  f("scan_queue_size", p.scan_queue_size, "",
+    "scans waiting for processing; older ones are dropped");
   f("map_file", p.map_file, "", "base path that ~save_map writes (.pgm, .yaml, .minorgrid)");
   f("save_map_on_exit", p.save_map_on_exit, "", "save the map to map_file on shutdown");
 }
