@@ -10,6 +10,7 @@
   <arg name="seed" default="1" doc="simulator noise seed"/>
   <arg name="params" default="$(find minor)/config/slam.yaml" doc="YAML file of node parameters"/>
   <arg name="record" default="false" doc="also record a bag to out/run.bag"/>
+  <arg name="stop_when_done" default="true" doc="shut the launch down once the run is scored"/>
 
   <include file="$(find minor)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -31,9 +32,11 @@
     <param name="shutdown_when_done" value="true"/>
   </node>
 
-  <node pkg="minor" type="demo_recorder" name="demo_recorder" output="screen" required="true">
+  <node pkg="minor" type="demo_recorder" name="demo_recorder" output="screen"
+        required="$(arg stop_when_done)">
     <param name="world" value="$(arg world)"/>
     <param name="out_dir" value="$(arg out)"/>
+    <param name="stop_when_done" value="$(arg stop_when_done)"/>
   </node>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="record"

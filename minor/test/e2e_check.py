@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""End-to-end check: waits for the demo recorder's scores and asserts them.
+
+Params: ~out_dir (where demo.launch writes), ~max_ate (m, SE(2)-aligned ATE RMSE),
+~min_f1 (occupied-cell F1 against the world's ground truth), ~timeout (wall s),
+~replay_bag (optional: a bag recorded by the run; slam_offline replays it and its
+map must agree with the live one, F1 >= ~min_replay_f1).
+"""
+import json
+import os
+import subprocess
+import sys
+import time
+import unittest
+
+import rospy
+import rostest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "src"))
+from minor import map_io  # noqa: E402
+from minor.evaluate import map_quality  # noqa: E402
+
+
+def find_offline():
+    env = os.environ.get("MINOR_SLAM_OFFLINE")
+    if env:
+        return env
+    try:
+        out = subprocess.run(["catkin_find", "--first-only", "minor", "slam_offline"],
+                             capture_output=True, text=True, check=False).stdout.strip()
+        if out:
+            return out.splitlines()[0]
+    except OSError:
+        pass
+    return os.path.join(HERE, "..", "..", "build", "ws", "devel", "lib", "minor", "slam_offline")
+
+
+class EndToEnd(unittest.TestCase):
+    def setUp(self):
+        self.out_dir = rospy.get_param("~out_dir")
+        self.timeout = float(rospy.get_param("~timeout", 240.0))
+        self.started = time.time()
+
+    def wait_for_scores(self):
+        path = os.path.join(self.out_dir, "scores.json")
+        deadline = time.time() + self.timeout
+        while time.time() < deadline and not rospy.is_shutdown():
+            if os.path.exists(path) and os.path.getmtime(path) >= self.started - 5:
+                time.sleep(0.5)  # the report is written right after
+                with open(path) as f:
+                    return json.load(f)
+            time.sleep(0.5)
+        self.fail("no scores in %s after %.0f s: the run did not finish" % (path, self.timeout))
+
+    def test_run_meets_accuracy(self):
+        scores = self.wait_for_scores()
+        ate = scores["ate"]["rmse_m"]
+        f1 = scores["map"]["f1"]
+        rospy.loginfo("e2e %s: ATE %.3f m (unaligned %.3f m), F1 %.3f", self.out_dir, ate,
+                      scores["ate_unaligned"]["rmse_m"], f1)
+        self.assertGreater(scores["association"]["n_matched"], 100, "too few poses scored")
+        self.assertLessEqual(ate, float(rospy.get_param("~max_ate", 0.05)))
+        self.assertGreaterEqual(f1, float(rospy.get_param("~min_f1", 0.90)))
+        bag = rospy.get_param("~replay_bag", "")
+        if bag:
+            deadline = time.time() + 30
+            while not os.path.exists(bag + ".active") and not os.path.exists(bag) \
+                    and time.time() < deadline:
+                time.sleep(0.5)
+            # rosbag record closes the bag at shutdown; stop it through its node.
+            subprocess.run(["rosnode", "kill", "/record"], capture_output=True, check=False)
+            deadline = time.time() + 30
+            while not os.path.exists(bag) and time.time() < deadline:
+                time.sleep(0.5)
+            self.assertTrue(os.path.exists(bag), "the run recorded no bag at %s" % bag)
+            replay = os.path.join(self.out_dir, "replay")
+            res = subprocess.run([find_offline(), "--bag", bag, "--out", replay],
+                                 capture_output=True, text=True, timeout=300, check=False)
+            self.assertEqual(res.returncode, 0, res.stderr)
+            live = map_io.load_map(os.path.join(self.out_dir, "map.yaml"))
+            again = map_io.load_map(os.path.join(replay, "map.yaml"))
+            agree = map_quality(again, live)
+            rospy.loginfo("replay vs live map: F1 %.3f", agree["f1"])
+            self.assertGreaterEqual(agree["f1"], float(rospy.get_param("~min_replay_f1", 0.8)))
+
+
+if __name__ == "__main__":
+    rospy.init_node("e2e_check")
+    rostest.rosrun("minor", "e2e_check", EndToEnd, sys.argv)
