@@ -87,6 +87,7 @@ install(DIRECTORY include/${PROJECT_NAME}/
 # --- Python executables, and the package's data ---
 catkin_install_python(PROGRAMS
   scripts/autodrive
+  scripts/benchmark_radish
   scripts/demo_recorder
   scripts/benchmark_sim
   scripts/evaluate

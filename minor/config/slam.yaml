@@ -1,5 +1,6 @@
 # PF-TinySLAM defaults for a TurtleBot3 burger with an LDS-01 (360 beams, 3.5 m).
-# Exactly the node's built-in defaults; a test checks that they agree.
+# Exactly the node's built-in defaults (tools/gen_params.sh writes this file; a test
+# checks that it, the code and the README agree).
 map_frame: map
 odom_frame: odom
 base_frame: base_footprint
@@ -13,7 +14,7 @@ sigma_theta: 20
 max_iterations: 1000
 failures_before_halving: 50
 max_halvings: 4
-hole_width: 0.3
+hole_width: 0.2
 map_quality: 0.2
 no_return_quality: 0.05
 max_range: 0
