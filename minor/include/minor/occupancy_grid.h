@@ -61,7 +61,8 @@ class OccupancyGrid {
 
   bool observed(int cx, int cy) const {
     const Tile* t = tile(cx, cy);
-    if (!t) return false;
+    if (!t)
+      return false;
     const int o = cellOffset(cx, cy);
     return (t->observed[o >> 6] >> (o & 63)) & 1U;
   }
@@ -104,7 +105,9 @@ class OccupancyGrid {
     return tiles_[static_cast<size_t>(ty) * ntx_ + tx].get();
   }
 
-  static int cellOffset(int cx, int cy) { return ((cy & kTileMask) << kTileBits) | (cx & kTileMask); }
+  static int cellOffset(int cx, int cy) {
+    return ((cy & kTileMask) << kTileBits) | (cx & kTileMask);
+  }
   static int coarseOffset(int qx, int qy) {
     return ((qy & kCoarseTileMask) << (kTileBits - kCoarseBits)) | (qx & kCoarseTileMask);
   }

@@ -11,9 +11,9 @@
 namespace minor {
 
 struct ScanMatcherOptions {
-  double sigma_xy = 0.045;          // m, std of translation mutations
-  double sigma_theta = 0.349066;    // rad (20 deg), std of rotation mutations
-  int max_iterations = 1000;        // mutations tried per search
+  double sigma_xy = 0.045;        // m, std of translation mutations
+  double sigma_theta = 0.349066;  // rad (20 deg), std of rotation mutations
+  int max_iterations = 1000;      // mutations tried per search
   /// TinySLAM's refinement: after this many failed mutations in a row the sigmas
   /// are halved (0 disables refinement).
   int failures_before_halving = 50;
@@ -22,7 +22,7 @@ struct ScanMatcherOptions {
   /// Coarse-to-fine: the first `coarse_halvings` levels of the schedule score on
   /// the grid's coarse (dilated) level, for at most `coarse_iterations` mutations
   /// of the max_iterations budget, with every `coarse_point_stride`-th point.
-  int coarse_halvings = 2;
+  int coarse_halvings = 3;
   int coarse_iterations = 300;
   int coarse_point_stride = 2;
   /// Mutate translation, rotation and both in turn instead of always both.

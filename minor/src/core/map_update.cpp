@@ -61,7 +61,8 @@ void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOption
   for (const Point2D& h : hits) {
     const double dx = h.x - o.x, dy = h.y - o.y;
     const double dist = std::hypot(dx, dy);
-    if (dist <= 0.0) continue;
+    if (dist <= 0.0)
+      continue;
     const double k = (dist + half_hole) / dist;
     const int ex = grid->cellIndex(o.x + dx * k), ey = grid->cellIndex(o.y + dy * k);
     const double ux = dx / dist, uy = dy / dist, res = grid->resolution();
@@ -82,7 +83,8 @@ void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOption
         // nothing behind an obstacle turns free.
         const int target = static_cast<int>(kCellFree * (s / half_hole));
         uint16_t* cell = grid->mutableCell(x, y);
-        if (target < *cell) blend(cell, target, alpha);
+        if (target < *cell)
+          blend(cell, target, alpha);
       }
       return true;
     });

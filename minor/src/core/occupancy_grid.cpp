@@ -16,7 +16,8 @@ void Tile::refreshCoarse() {
   for (int y = 0; y < kTileSize; ++y) {
     uint16_t* q = &coarse[(y >> kCoarseBits) * kCoarseTileSize];
     const uint16_t* c = &cells[y * kTileSize];
-    for (int x = 0; x < kTileSize; ++x) q[x >> kCoarseBits] = std::min(q[x >> kCoarseBits], c[x]);
+    for (int x = 0; x < kTileSize; ++x)
+      q[x >> kCoarseBits] = std::min(q[x >> kCoarseBits], c[x]);
   }
   coarse_stale = false;
 }
@@ -41,11 +42,16 @@ void OccupancyGrid::reserve(int min_cx, int min_cy, int max_cx, int max_cy) {
     nx1 = std::max(nx1, tx0_ + ntx_ - 1);
     ny1 = std::max(ny1, ty0_ + nty_ - 1);
     // Grow with slack so that a robot driving off the edge reallocates rarely.
-    const int slack_x = std::max(2, (nx1 - nx0 + 1) / 4), slack_y = std::max(2, (ny1 - ny0 + 1) / 4);
-    if (nx0 < tx0_) nx0 -= slack_x;
-    if (ny0 < ty0_) ny0 -= slack_y;
-    if (nx1 >= tx0_ + ntx_) nx1 += slack_x;
-    if (ny1 >= ty0_ + nty_) ny1 += slack_y;
+    const int slack_x = std::max(2, (nx1 - nx0 + 1) / 4),
+              slack_y = std::max(2, (ny1 - ny0 + 1) / 4);
+    if (nx0 < tx0_)
+      nx0 -= slack_x;
+    if (ny0 < ty0_)
+      ny0 -= slack_y;
+    if (nx1 >= tx0_ + ntx_)
+      nx1 += slack_x;
+    if (ny1 >= ty0_ + nty_)
+      ny1 += slack_y;
   }
   const int w = nx1 - nx0 + 1, h = ny1 - ny0 + 1;
   std::vector<std::shared_ptr<Tile>> grown(static_cast<size_t>(w) * h);
@@ -62,8 +68,8 @@ void OccupancyGrid::reserve(int min_cx, int min_cy, int max_cx, int max_cy) {
 
 uint16_t* OccupancyGrid::mutableCell(int cx, int cy) {
   reserve(cx, cy, cx, cy);
-  auto& slot = tiles_[static_cast<size_t>((cy >> kTileBits) - ty0_) * ntx_ +
-                      ((cx >> kTileBits) - tx0_)];
+  auto& slot =
+      tiles_[static_cast<size_t>((cy >> kTileBits) - ty0_) * ntx_ + ((cx >> kTileBits) - tx0_)];
   if (!slot) {
     slot = std::make_shared<Tile>();
   } else if (slot.use_count() > 1) {
@@ -80,15 +86,18 @@ uint16_t* OccupancyGrid::mutableCell(int cx, int cy) {
 }
 
 void OccupancyGrid::refreshCoarse(int min_cx, int min_cy, int max_cx, int max_cy) {
-  const int tx_lo = std::max(min_cx >> kTileBits, tx0_), ty_lo = std::max(min_cy >> kTileBits, ty0_);
+  const int tx_lo = std::max(min_cx >> kTileBits, tx0_),
+            ty_lo = std::max(min_cy >> kTileBits, ty0_);
   const int tx_hi = std::min(max_cx >> kTileBits, tx0_ + ntx_ - 1);
   const int ty_hi = std::min(max_cy >> kTileBits, ty0_ + nty_ - 1);
   for (int ty = ty_lo; ty <= ty_hi; ++ty)
     for (int tx = tx_lo; tx <= tx_hi; ++tx) {
       auto& t = tiles_[static_cast<size_t>(ty - ty0_) * ntx_ + (tx - tx0_)];
-      if (!t || !t->coarse_stale) continue;
+      if (!t || !t->coarse_stale)
+        continue;
       // Only a copy made between a write and its refresh can share a stale tile.
-      if (t.use_count() > 1) t = std::make_shared<Tile>(*t);
+      if (t.use_count() > 1)
+        t = std::make_shared<Tile>(*t);
       t->refreshCoarse();
     }
 }
@@ -98,7 +107,8 @@ bool OccupancyGrid::bounds(int* min_cx, int* min_cy, int* max_cx, int* max_cy) c
   bool any = false;
   for (int ty = 0; ty < nty_; ++ty)
     for (int tx = 0; tx < ntx_; ++tx) {
-      if (!tiles_[static_cast<size_t>(ty) * ntx_ + tx]) continue;
+      if (!tiles_[static_cast<size_t>(ty) * ntx_ + tx])
+        continue;
       const int x = tx + tx0_, y = ty + ty0_;
       if (!any) {
         lo_x = hi_x = x;
@@ -110,7 +120,8 @@ bool OccupancyGrid::bounds(int* min_cx, int* min_cy, int* max_cx, int* max_cy) c
       hi_x = std::max(hi_x, x);
       hi_y = std::max(hi_y, y);
     }
-  if (!any) return false;
+  if (!any)
+    return false;
   *min_cx = lo_x << kTileBits;
   *min_cy = lo_y << kTileBits;
   *max_cx = ((hi_x + 1) << kTileBits) - 1;

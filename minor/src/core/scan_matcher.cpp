@@ -21,8 +21,8 @@ struct Climb {
 // have been tried in all or the schedule reaches `last_halving` and then fails a
 // whole run (`stop` is true then: the search has converged).
 template <typename Score>
-bool climb(const Score& score, const ScanMatcherOptions& o, int budget, int last_halving,
-           Rng* rng, Climb* c) {
+bool climb(const Score& score, const ScanMatcherOptions& o, int budget, int last_halving, Rng* rng,
+           Climb* c) {
   while (c->iterations < budget) {
     Pose2D candidate = c->pose;
     // Alternate translation and rotation mutations: a wild turn would otherwise
@@ -32,7 +32,8 @@ bool climb(const Score& score, const ScanMatcherOptions& o, int budget, int last
       candidate.x += rng->normal(c->sigma_xy);
       candidate.y += rng->normal(c->sigma_xy);
     }
-    if (kind != 0) candidate.theta = normalizeAngle(candidate.theta + rng->normal(c->sigma_theta));
+    if (kind != 0)
+      candidate.theta = normalizeAngle(candidate.theta + rng->normal(c->sigma_theta));
     const ScanFit fit = score(candidate);
     ++c->iterations;
     if (fit.betterThan(c->fit)) {
@@ -42,9 +43,11 @@ bool climb(const Score& score, const ScanMatcherOptions& o, int budget, int last
       c->failures = 0;
       continue;
     }
-    if (o.failures_before_halving <= 0 || ++c->failures < o.failures_before_halving) continue;
+    if (o.failures_before_halving <= 0 || ++c->failures < o.failures_before_halving)
+      continue;
     c->failures = 0;
-    if (c->halvings >= last_halving) return true;
+    if (c->halvings >= last_halving)
+      return true;
     c->sigma_xy *= 0.5;
     c->sigma_theta *= 0.5;
     ++c->halvings;
@@ -59,7 +62,8 @@ MatchResult matchScan(const OccupancyGrid& grid, const std::vector<Point2D>& poi
   MatchResult result;
   result.pose = start;
   result.fit = scoreScan(grid, points, start);
-  if (!result.fit.valid()) return result;
+  if (!result.fit.valid())
+    return result;
 
   Climb c;
   c.pose = start;

@@ -6,19 +6,27 @@ namespace minor {
 
 namespace {
 
-// Floor of a cell-unit coordinate (the offset keeps the truncation positive).
-inline int floorIndex(double g) { return static_cast<int>(g + (1 << 24)) - (1 << 24); }
+// Interpolation runs in fixed point: a point's position in cells carries
+// kFracBits of fraction, and the bilinear blend stays in integers (int -> double
+// conversions would chain the loop through false register dependencies).
+constexpr int kFracBits = 10;
+constexpr int64_t kOne = 1 << kFracBits;
+constexpr double kScale = static_cast<double>(kOne);
+// Keeps the truncation of a positive number, i.e. a floor.
+constexpr int64_t kFloorOffset = int64_t{1} << (24 + kFracBits);
 
-inline double bilinear(double v00, double v10, double v01, double v11, double fx, double fy) {
-  const double a = v00 + (v10 - v00) * fx, b = v01 + (v11 - v01) * fx;
-  return a + (b - a) * fy;
+inline int64_t bilinear(int64_t v00, int64_t v10, int64_t v01, int64_t v11, int64_t fx,
+                        int64_t fy) {
+  const int64_t a = v00 * (kOne - fx) + v10 * fx, b = v01 * (kOne - fx) + v11 * fx;
+  return a * (kOne - fy) + b * fy;  // value * 2^(2 kFracBits)
 }
 
 // Bilinear interpolation between the four cell centres around a point, so that
 // the fit varies smoothly below one cell and the climb can settle inside a cell.
-inline double interpolated(const OccupancyGrid& grid, double gx, double gy) {
-  const int ix = floorIndex(gx), iy = floorIndex(gy);
-  const double fx = gx - ix, fy = gy - iy;
+// gx, gy: cell units from cell centres, times 2^kFracBits.
+inline int64_t interpolated(const OccupancyGrid& grid, int64_t gx, int64_t gy) {
+  const int ix = static_cast<int>(gx >> kFracBits), iy = static_cast<int>(gy >> kFracBits);
+  const int64_t fx = gx & (kOne - 1), fy = gy & (kOne - 1);
   const Tile* t = grid.tile(ix, iy);
   if (t && (ix & kTileMask) != kTileMask && (iy & kTileMask) != kTileMask) {
     const uint16_t* c = &t->cells[OccupancyGrid::cellOffset(ix, iy)];  // all four in one tile
@@ -29,9 +37,9 @@ inline double interpolated(const OccupancyGrid& grid, double gx, double gy) {
 }
 
 // The same over the coarse level's block centres.
-inline double interpolatedCoarse(const OccupancyGrid& grid, double gx, double gy) {
-  const int ix = floorIndex(gx), iy = floorIndex(gy);
-  const double fx = gx - ix, fy = gy - iy;
+inline int64_t interpolatedCoarse(const OccupancyGrid& grid, int64_t gx, int64_t gy) {
+  const int ix = static_cast<int>(gx >> kFracBits), iy = static_cast<int>(gy >> kFracBits);
+  const int64_t fx = gx & (kOne - 1), fy = gy & (kOne - 1);
   const Tile* t = grid.tile(ix << kCoarseBits, iy << kCoarseBits);
   if (t && (ix & kCoarseTileMask) != kCoarseTileMask && (iy & kCoarseTileMask) != kCoarseTileMask) {
     const uint16_t* c = &t->coarse[OccupancyGrid::coarseOffset(ix, iy)];
@@ -45,20 +53,24 @@ template <bool kCoarse>
 ScanFit score(const OccupancyGrid& grid, const std::vector<Point2D>& points, const Pose2D& pose,
               int stride) {
   ScanFit fit;
-  if (points.empty()) return fit;
-  const double inv = grid.inverseResolution() / (kCoarse ? kCoarseFactor : 1);
-  // Cell-unit coordinates measured from cell (or block) centres.
+  if (points.empty())
+    return fit;
+  const double inv = grid.inverseResolution() / (kCoarse ? kCoarseFactor : 1) * kScale;
+  // Fixed-point cell units measured from cell (or block) centres, offset positive.
   const double c = std::cos(pose.theta) * inv, s = std::sin(pose.theta) * inv;
-  const double tx = pose.x * inv - 0.5, ty = pose.y * inv - 0.5;
-  double sum = 0.0;
+  const double off = static_cast<double>(kFloorOffset) - 0.5 * kScale;
+  const double tx = pose.x * inv + off, ty = pose.y * inv + off;
+  int64_t sum = 0;
   int n = 0;
   for (size_t i = 0; i < points.size(); i += static_cast<size_t>(stride), ++n) {
     const Point2D& p = points[i];
-    const double gx = c * p.x - s * p.y + tx, gy = s * p.x + c * p.y + ty;
+    const int64_t gx = static_cast<int64_t>(c * p.x - s * p.y + tx) - kFloorOffset;
+    const int64_t gy = static_cast<int64_t>(s * p.x + c * p.y + ty) - kFloorOffset;
     sum += kCoarse ? interpolatedCoarse(grid, gx, gy) : interpolated(grid, gx, gy);
   }
   fit.points = n;
-  fit.value = static_cast<int64_t>(sum * 1024.0 / n);
+  // The mean value times 1024.
+  fit.value = sum / (int64_t{n} << (2 * kFracBits - 10));
   return fit;
 }
 

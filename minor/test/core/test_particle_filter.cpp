@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "minor/map_export.h"
 #include "minor/particle_filter.h"
@@ -46,7 +48,8 @@ SimRun makeRun(const SyntheticWorld& w, int steps, uint64_t seed) {
                         (truth.y > 1.9 && truth.theta < 3.0 && truth.theta > 1.2) ||
                         (truth.x < -1.7 && std::abs(truth.theta) > 2.9) ||
                         (truth.y < -1.2 && truth.theta < -1.3 && truth.theta > -2.0);
-    if (corner) omega = 0.8;
+    if (corner)
+      omega = 0.8;
     const Pose2D step(v * dt, 0.0, omega * dt);
     truth = truth.compose(step);
     // Odometry: 3 % scale error on translation, 4 % on rotation, plus jitter.
@@ -79,8 +82,9 @@ double ate(const std::vector<StampedPose>& est, const SimRun& run) {
 
 std::vector<StampedPose> runFilter(ParticleFilter* pf, const SimRun& run, bool use_odom) {
   for (size_t i = 0; i < run.scans.size(); ++i) {
-    const UpdateResult r = pf->addScan(run.scans[i], LaserMount(), 0.2 * i,
-                                       use_odom ? std::optional<Pose2D>(run.odom[i]) : std::nullopt);
+    const UpdateResult r =
+        pf->addScan(run.scans[i], LaserMount(), 0.2 * i,
+                    use_odom ? std::optional<Pose2D>(run.odom[i]) : std::nullopt);
     EXPECT_EQ(r.status, ScanStatus::kOk);
   }
   return pf->bestTrajectory();
@@ -96,11 +100,13 @@ double wallRecall(const ParticleFilter& pf, const SyntheticWorld& w, const Pose2
       const Point2D wp = {s.a.x + (s.b.x - s.a.x) * t / len, s.a.y + (s.b.y - s.a.y) * t / len};
       const Point2D mp = start.inverse().transform(wp);
       const int cx = g.cellIndex(mp.x), cy = g.cellIndex(mp.y);
-      if (!g.observed(cx, cy)) continue;
+      if (!g.observed(cx, cy))
+        continue;
       ++seen;
       bool occ = false;
       for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy) occ |= occupancyPercent(g.value(cx + dx, cy + dy)) >= 65;
+        for (int dy = -1; dy <= 1; ++dy)
+          occ |= occupancyPercent(g.value(cx + dx, cy + dy)) >= 65;
       hit += occ;
     }
   }
@@ -135,7 +141,8 @@ TEST(ParticleFilter, BitIdenticalAcrossRunsAndThreadCounts) {
   const SyntheticWorld w = houseWorld();
   const SimRun run = makeRun(w, 80, 5);
   ParticleFilter a(testOptions(1)), b(testOptions(2)), c(testOptions(2));
-  const auto ta = runFilter(&a, run, true), tb = runFilter(&b, run, true), tc = runFilter(&c, run, true);
+  const auto ta = runFilter(&a, run, true), tb = runFilter(&b, run, true),
+             tc = runFilter(&c, run, true);
   ASSERT_EQ(ta.size(), tb.size());
   for (size_t i = 0; i < ta.size(); ++i) {
     EXPECT_EQ(ta[i].pose.x, tb[i].pose.x);
@@ -181,20 +188,73 @@ TEST(ParticleFilter, BadScansLeaveTheStateUnchanged) {
   EXPECT_EQ(pf.bestTrajectory().back().pose.x, before_traj.back().pose.x);
 }
 
+namespace {
+
+// A 2 m wide, 30 m long corridor with pillars along both walls, driven straight
+// through at 0.2 m/s with 5 Hz scans and noisy odometry.
+SimRun corridorRun(int steps, uint64_t seed, SyntheticWorld* w) {
+  w->addPolygon({{-1.0, -1.0}, {30.0, -1.0}, {30.0, 1.0}, {-1.0, 1.0}});
+  for (double x = 0.5; x < 30.0; x += 1.7)
+    w->addBox(x, x < 15.0 ? -0.85 : 0.85, 0.15, 0.15);
+  SimRun run;
+  Rng rng(seed);
+  Pose2D truth(0.0, 0.0, 0.0), odom;
+  for (int i = 0; i < steps; ++i) {
+    run.truth.push_back(truth);
+    run.odom.push_back(odom);
+    run.scans.push_back(w->scan(truth, 360, -kPi, kPi / 180, 0.12, 3.5, 0.01, &rng));
+    const Pose2D step(0.04, 0.0, 0.0);
+    truth = truth.compose(step);
+    odom = odom.compose(
+        Pose2D(step.x * 1.03 + rng.normal(0.003), rng.normal(0.002), rng.normal(0.004)));
+  }
+  return run;
+}
+
+}  // namespace
+
 TEST(ParticleFilter, ResamplingSharesTilesInsteadOfCopyingMaps) {
-  const SyntheticWorld w = houseWorld();
-  const SimRun run = makeRun(w, 60, 7);
+  // Resampling copies a particle by reference: its children share every tile and
+  // un-share only the ones they write, i.e. the tiles in view. Tiles the robot
+  // has left behind must therefore stay shared by the whole cloud.
+  SyntheticWorld w;
+  const SimRun run = corridorRun(300, 7, &w);  // 12 m: the start is far out of view
   SlamOptions o = testOptions(2);
-  o.resample_threshold = 1.01;  // resample after every scan
+  o.resample_threshold = 1.01;      // resample after every scan
+  o.likelihood_temperature = 0.05;  // and let the best particle win, so lineages merge
   ParticleFilter pf(o);
   runFilter(&pf, run, true);
-  size_t shared = 0, total = 0;
-  for (const Particle& p : pf.particles()) {
-    shared += p.map.sharedTileCount();
-    total += p.map.tileCount();
-  }
-  EXPECT_GT(total, 0u);
-  EXPECT_GT(static_cast<double>(shared) / total, 0.3);
+  const auto& ps = pf.particles();
+  const OccupancyGrid& g0 = ps[0].map;
+  int x0, y0, x1, y1;
+  ASSERT_TRUE(g0.bounds(&x0, &y0, &x1, &y1));
+  const Pose2D here = pf.bestPose();
+  const double reach = 3.5 + o.map.hole_width + 0.5;  // range, hole and slack (m)
+  std::set<const Tile*> distinct;
+  size_t total = 0, behind = 0, behind_shared = 0;
+  for (int cy = y0; cy <= y1; cy += kTileSize)
+    for (int cx = x0; cx <= x1; cx += kTileSize) {
+      // Tile corners nearest to the robot: all out of reach means out of view.
+      const double nx = std::clamp(here.x, cx * o.resolution, (cx + kTileSize) * o.resolution);
+      const double ny = std::clamp(here.y, cy * o.resolution, (cy + kTileSize) * o.resolution);
+      const bool out_of_view = std::hypot(nx - here.x, ny - here.y) > reach;
+      for (const Particle& p : ps) {
+        const Tile* t = p.map.tile(cx, cy);
+        if (!t)
+          continue;
+        ++total;
+        distinct.insert(t);
+        if (!out_of_view)
+          continue;
+        ++behind;
+        behind_shared += p.map.sharesTileWith(g0, cx, cy);
+      }
+    }
+  ASSERT_GE(behind, 8u * 4u);  // a few tiles per particle left behind
+  EXPECT_EQ(behind_shared, behind);
+  // Memory: tiles left behind exist once for the whole cloud; only the ones in
+  // view have a private copy per particle.
+  EXPECT_LE(distinct.size(), behind / ps.size() + (total - behind));
 }
 
 TEST(ParticleFilter, ResetForgetsTheMap) {
