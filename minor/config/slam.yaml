@@ -14,8 +14,8 @@ sigma_theta: 20
 max_iterations: 1000
 failures_before_halving: 50
 max_halvings: 4
-hole_width: 0.2
-map_quality: 0.2
+hole_width: 0.3
+map_quality: 0.1
 no_return_quality: 0.05
 max_range: 0
 no_return_clear_range: 2

@@ -8,6 +8,10 @@
   <arg name="speed" default="3.0" doc="simulated seconds per wall second"/>
   <arg name="loops" default="1" doc="laps of the route"/>
   <arg name="seed" default="1" doc="simulator noise seed"/>
+  <arg name="odom_noise_trans" default="0.03" doc="odometry translation slip (m/sqrt(m))"/>
+  <arg name="odom_noise_rot" default="0.03" doc="odometry rotation slip (rad/sqrt(rad))"/>
+  <arg name="range_noise" default="true" doc="LDS-01 data-sheet range noise"/>
+  <arg name="sweep_skew" default="true" doc="beams cast along the sweep"/>
   <arg name="params" default="$(find minor)/config/slam.yaml" doc="YAML file of node parameters"/>
   <arg name="record" default="false" doc="also record a bag to out/run.bag"/>
   <arg name="stop_when_done" default="true" doc="shut the launch down once the run is scored"/>
@@ -17,6 +21,10 @@
     <arg name="use_sim_time" value="true"/>
     <arg name="speed" value="$(arg speed)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="odom_noise_trans" value="$(arg odom_noise_trans)"/>
+    <arg name="odom_noise_rot" value="$(arg odom_noise_rot)"/>
+    <arg name="range_noise" value="$(arg range_noise)"/>
+    <arg name="sweep_skew" value="$(arg sweep_skew)"/>
   </include>
 
   <include file="$(find minor)/launch/slam_only.launch">

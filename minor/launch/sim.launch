@@ -9,6 +9,8 @@
   <arg name="no_echo" default="zero" doc="no-echo beams as the real driver (zero) or Gazebo (inf)"/>
   <arg name="odom_noise_trans" default="0.03" doc="odometry translation slip: std = k sqrt(distance) (m/sqrt(m))"/>
   <arg name="odom_noise_rot" default="0.03" doc="odometry rotation slip: std = k sqrt(rotation) (rad/sqrt(rad))"/>
+  <arg name="range_noise" default="true" doc="LDS-01 data-sheet range noise"/>
+  <arg name="sweep_skew" default="true" doc="cast each beam from the pose at its own time"/>
   <arg name="seed" default="-1" doc="random seed of the noise (-1: random)"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
@@ -20,6 +22,8 @@
     <param name="no_echo" value="$(arg no_echo)"/>
     <param name="odom_noise_trans" value="$(arg odom_noise_trans)"/>
     <param name="odom_noise_rot" value="$(arg odom_noise_rot)"/>
+    <param name="range_noise" value="$(arg range_noise)"/>
+    <param name="sweep_skew" value="$(arg sweep_skew)"/>
     <param name="seed" value="$(arg seed)"/>
   </node>
 </launch>

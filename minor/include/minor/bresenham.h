@@ -17,7 +17,8 @@ void traceLine(int x0, int y0, int x1, int y1, Visit&& visit) {
   if (dx >= dy) {
     int err = 2 * dy - dx;
     for (int i = 0; i <= n; ++i) {
-      if (!visit(x, y, i, n)) return;
+      if (!visit(x, y, i, n))
+        return;
       if (err > 0) {
         y += sy;
         err -= 2 * dx;
@@ -28,7 +29,8 @@ void traceLine(int x0, int y0, int x1, int y1, Visit&& visit) {
   } else {
     int err = 2 * dx - dy;
     for (int i = 0; i <= n; ++i) {
-      if (!visit(x, y, i, n)) return;
+      if (!visit(x, y, i, n))
+        return;
       if (err > 0) {
         x += sx;
         err -= 2 * dy;

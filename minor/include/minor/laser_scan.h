@@ -16,6 +16,7 @@ struct LaserScan {
   double angle_increment = 0.0;  // rad, may be negative (clockwise lasers)
   double range_min = 0.0;        // m
   double range_max = 0.0;        // m
+  double time_increment = 0.0;   // s between beams (0: all beams at the stamp)
   std::vector<float> ranges;     // m
 };
 
@@ -39,10 +40,10 @@ struct ScanOptions {
 
 enum class ScanStatus {
   kOk,
-  kEmpty,          // no beams at all
-  kBadGeometry,    // non-finite or inconsistent angle/range fields
-  kSizeMismatch,   // angle_min/max/increment disagree with ranges.size()
-  kNoValidBeam,    // every beam was NaN, -inf, short or otherwise invalid
+  kEmpty,         // no beams at all
+  kBadGeometry,   // non-finite or inconsistent angle/range fields
+  kSizeMismatch,  // angle_min/max/increment disagree with ranges.size()
+  kNoValidBeam,   // every beam was NaN, -inf, short or otherwise invalid
 };
 
 const char* toString(ScanStatus status);
@@ -57,8 +58,12 @@ struct ScanPoints {
 };
 
 /// Validates and converts a scan. On failure, `out` is left empty.
+/// `sweep_motion` is how the base moved from the first beam to the last one,
+/// expressed in the base frame at the first beam (the scan's stamp); each beam is
+/// placed from the base pose at its own time, so a scan taken while turning is not
+/// skewed. The identity leaves beams where a static laser would see them.
 ScanStatus convertScan(const LaserScan& scan, const LaserMount& mount, const ScanOptions& options,
-                       ScanPoints* out);
+                       ScanPoints* out, const Pose2D& sweep_motion = Pose2D());
 
 /// The angle of beam k in the laser frame: angle_min + k * angle_increment.
 inline double beamAngle(const LaserScan& scan, size_t k) {

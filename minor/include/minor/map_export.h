@@ -11,12 +11,12 @@ namespace minor {
 
 /// A dense rectangular copy of the observed part of a grid.
 struct DenseMap {
-  int width = 0, height = 0;             // cells
-  double resolution = 0.05;              // m/cell
-  double origin_x = 0.0, origin_y = 0.0; // map-frame position of cell (0, 0)'s corner, m
-  std::vector<int8_t> occupancy;         // row-major, row 0 at origin_y; -1 unknown, 0..100
-  std::vector<uint16_t> raw;             // TinySLAM values, same layout
-  std::vector<uint8_t> observed;         // 1 where the cell was ever written
+  int width = 0, height = 0;              // cells
+  double resolution = 0.05;               // m/cell
+  double origin_x = 0.0, origin_y = 0.0;  // map-frame position of cell (0, 0)'s corner, m
+  std::vector<int8_t> occupancy;          // row-major, row 0 at origin_y; -1 unknown, 0..100
+  std::vector<uint16_t> raw;              // TinySLAM values, same layout
+  std::vector<uint8_t> observed;          // 1 where the cell was ever written
 };
 
 /// Occupancy in percent from a TinySLAM cell value (0 free .. 100 occupied).

@@ -9,9 +9,9 @@ namespace minor {
 
 struct MapUpdateOptions {
   /// Width of the hole dug around each hit, TinySLAM's V-shaped profile (m).
-  double hole_width = 0.2;
+  double hole_width = 0.3;
   /// Blend factor alpha of P' = (1 - alpha) P + alpha P(m|z) for hit rays (0..1).
-  double quality = 0.2;
+  double quality = 0.1;
   /// Blend factor for the free-space rays of no-return beams (0..1).
   double no_return_quality = 0.05;
 };

@@ -52,7 +52,7 @@ class ParticleFilter {
   /// at that stamp, if any; it is ignored when options.use_odom is false. A scan
   /// that fails conversion leaves the filter exactly as it was.
   UpdateResult addScan(const LaserScan& scan, const LaserMount& mount, double stamp,
-                       const std::optional<Pose2D>& odom);
+                       const std::optional<Pose2D>& odom, const Pose2D& sweep_motion = Pose2D());
 
   /// Same, from points already converted (the conversion's status must be kOk).
   UpdateResult addPoints(const ScanPoints& points, double stamp, const std::optional<Pose2D>& odom);

@@ -42,11 +42,13 @@ class SyntheticWorld {
     for (const Segment& s : segments_) {
       const double ex = s.b.x - s.a.x, ey = s.b.y - s.a.y;
       const double den = dx * ey - dy * ex;
-      if (std::abs(den) < 1e-12) continue;
+      if (std::abs(den) < 1e-12)
+        continue;
       const double wx = s.a.x - o.x, wy = s.a.y - o.y;
       const double t = (wx * ey - wy * ex) / den;
       const double u = (wx * dy - wy * dx) / den;
-      if (t > 1e-9 && u >= 0.0 && u <= 1.0 && t < best) best = t;
+      if (t > 1e-9 && u >= 0.0 && u <= 1.0 && t < best)
+        best = t;
     }
     return best;
   }
@@ -54,8 +56,7 @@ class SyntheticWorld {
   /// A scan from a laser at `laser` (world frame) with the given geometry; beams
   /// with nothing in range read +inf. Gaussian range noise of `sigma` metres.
   LaserScan scan(const Pose2D& laser, int beams, double angle_min, double increment,
-                 double range_min, double range_max, double sigma = 0.0,
-                 Rng* rng = nullptr) const {
+                 double range_min, double range_max, double sigma = 0.0, Rng* rng = nullptr) const {
     LaserScan s;
     s.angle_min = angle_min;
     s.angle_increment = increment;
@@ -65,7 +66,8 @@ class SyntheticWorld {
     s.ranges.resize(static_cast<size_t>(beams));
     for (int k = 0; k < beams; ++k) {
       double r = castRay({laser.x, laser.y}, laser.theta + angle_min + k * increment);
-      if (std::isfinite(r) && sigma > 0.0 && rng) r += rng->normal(sigma);
+      if (std::isfinite(r) && sigma > 0.0 && rng)
+        r += rng->normal(sigma);
       s.ranges[static_cast<size_t>(k)] =
           r > range_max ? std::numeric_limits<float>::infinity() : static_cast<float>(r);
     }

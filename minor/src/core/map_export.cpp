@@ -48,7 +48,8 @@ DenseMap exportGrid(const OccupancyGrid& grid, int margin) {
   for (int y = 0; y < m.height; ++y)
     for (int x = 0; x < m.width; ++x) {
       const size_t i = static_cast<size_t>(y) * m.width + x;
-      if (!grid.observed(x + ox0, y + oy0)) continue;
+      if (!grid.observed(x + ox0, y + oy0))
+        continue;
       m.raw[i] = grid.value(x + ox0, y + oy0);
       m.observed[i] = 1;
       m.occupancy[i] = occupancyPercent(m.raw[i]);
@@ -59,7 +60,8 @@ DenseMap exportGrid(const OccupancyGrid& grid, int margin) {
 namespace {
 
 bool fail(std::string* error, const std::string& what) {
-  if (error) *error = what;
+  if (error)
+    *error = what;
   return false;
 }
 
@@ -74,18 +76,21 @@ uint32_t crc32(const uint8_t* data, size_t n, uint32_t crc = 0) {
     std::array<uint32_t, 256> t{};
     for (uint32_t i = 0; i < 256; ++i) {
       uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320U ^ (c >> 1) : c >> 1;
+      for (int k = 0; k < 8; ++k)
+        c = (c & 1) ? 0xEDB88320U ^ (c >> 1) : c >> 1;
       t[i] = c;
     }
     return t;
   }();
   crc = ~crc;
-  for (size_t i = 0; i < n; ++i) crc = table[(crc ^ data[i]) & 0xFF] ^ (crc >> 8);
+  for (size_t i = 0; i < n; ++i)
+    crc = table[(crc ^ data[i]) & 0xFF] ^ (crc >> 8);
   return ~crc;
 }
 
 void put32(std::vector<uint8_t>* v, uint32_t x) {
-  for (int s = 24; s >= 0; s -= 8) v->push_back(static_cast<uint8_t>(x >> s));
+  for (int s = 24; s >= 0; s -= 8)
+    v->push_back(static_cast<uint8_t>(x >> s));
 }
 
 void chunk(std::ofstream& f, const char* type, const std::vector<uint8_t>& data) {
@@ -100,7 +105,8 @@ void chunk(std::ofstream& f, const char* type, const std::vector<uint8_t>& data)
 bool writeRgbPng(const std::string& path, int w, int h, const std::vector<uint8_t>& rgb,
                  std::string* error) {
   std::ofstream f(path, std::ios::binary);
-  if (!f) return fail(error, "cannot open " + path + " for writing");
+  if (!f)
+    return fail(error, "cannot open " + path + " for writing");
   const uint8_t sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   f.write(reinterpret_cast<const char*>(sig), 8);
   std::vector<uint8_t> ihdr;
@@ -129,9 +135,11 @@ bool writeRgbPng(const std::string& path, int w, int h, const std::vector<uint8_
     z.push_back(static_cast<uint8_t>(len >> 8));
     z.push_back(static_cast<uint8_t>(~len & 0xFF));
     z.push_back(static_cast<uint8_t>((~len >> 8) & 0xFF));
-    z.insert(z.end(), raw.begin() + static_cast<long>(pos), raw.begin() + static_cast<long>(pos + len));
+    z.insert(z.end(), raw.begin() + static_cast<long>(pos),
+             raw.begin() + static_cast<long>(pos + len));
     pos += len;
-    if (last) break;
+    if (last)
+      break;
   }
   put32(&z, (b << 16) | a);
   chunk(f, "IDAT", z);
@@ -145,7 +153,8 @@ bool saveMapServerFiles(const DenseMap& map, const std::string& base, const Save
                         std::string* error) {
   const std::string pgm = base + ".pgm", yaml = base + ".yaml";
   std::ofstream f(pgm, std::ios::binary);
-  if (!f) return fail(error, "cannot open " + pgm + " for writing");
+  if (!f)
+    return fail(error, "cannot open " + pgm + " for writing");
   f << "P5\n# CREATOR: minor " << map.resolution << " m/pix\n"
     << map.width << " " << map.height << "\n255\n";
   std::vector<char> row(static_cast<size_t>(map.width));
@@ -156,9 +165,11 @@ bool saveMapServerFiles(const DenseMap& map, const std::string& base, const Save
     }
     f.write(row.data(), static_cast<std::streamsize>(row.size()));
   }
-  if (!f.good()) return fail(error, "write error on " + pgm);
+  if (!f.good())
+    return fail(error, "write error on " + pgm);
   std::ofstream y(yaml);
-  if (!y) return fail(error, "cannot open " + yaml + " for writing");
+  if (!y)
+    return fail(error, "cannot open " + yaml + " for writing");
   char buf[512];
   std::snprintf(buf, sizeof(buf),
                 "image: %s\nresolution: %.6f\norigin: [%.6f, %.6f, 0.000000]\nnegate: 0\n"
@@ -182,7 +193,8 @@ bool savePng(const DenseMap& map, const std::string& path,
   for (const auto& p : trajectory) {
     const int x = static_cast<int>(std::floor((p.first - map.origin_x) / map.resolution));
     const int y = static_cast<int>(std::floor((p.second - map.origin_y) / map.resolution));
-    if (x < 0 || y < 0 || x >= w || y >= h) continue;
+    if (x < 0 || y < 0 || x >= w || y >= h)
+      continue;
     uint8_t* px = &rgb[(static_cast<size_t>(h - 1 - y) * w + x) * 3];
     px[0] = 220;
     px[1] = 20;
@@ -197,7 +209,8 @@ bool savePng(const DenseMap& map, const std::string& path,
 // the observed mask (0 or 1).
 bool saveRawGrid(const DenseMap& map, const std::string& path, std::string* error) {
   std::ofstream f(path, std::ios::binary);
-  if (!f) return fail(error, "cannot open " + path + " for writing");
+  if (!f)
+    return fail(error, "cannot open " + path + " for writing");
   const int32_t wh[2] = {map.width, map.height};
   const double geo[3] = {map.resolution, map.origin_x, map.origin_y};
   f.write("MINORGRID1", 10);
@@ -212,7 +225,8 @@ bool saveRawGrid(const DenseMap& map, const std::string& path, std::string* erro
 
 bool loadRawGrid(const std::string& path, DenseMap* map, std::string* error) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) return fail(error, "cannot open " + path);
+  if (!f)
+    return fail(error, "cannot open " + path);
   char magic[10];
   int32_t wh[2];
   double geo[3];
@@ -232,9 +246,11 @@ bool loadRawGrid(const std::string& path, DenseMap* map, std::string* error) {
   m.observed.resize(n);
   f.read(reinterpret_cast<char*>(m.raw.data()), static_cast<std::streamsize>(n * sizeof(uint16_t)));
   f.read(reinterpret_cast<char*>(m.observed.data()), static_cast<std::streamsize>(n));
-  if (!f) return fail(error, path + ": truncated");
+  if (!f)
+    return fail(error, path + ": truncated");
   m.occupancy.resize(n);
-  for (size_t i = 0; i < n; ++i) m.occupancy[i] = m.observed[i] ? occupancyPercent(m.raw[i]) : -1;
+  for (size_t i = 0; i < n; ++i)
+    m.occupancy[i] = m.observed[i] ? occupancyPercent(m.raw[i]) : -1;
   *map = std::move(m);
   return true;
 }

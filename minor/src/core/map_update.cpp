@@ -78,13 +78,13 @@ void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOption
         const double f = (s + half_hole) / half_hole;  // 0 at the hole's edge, 1 at the hit
         blend(grid->mutableCell(x, y), static_cast<int>(kCellFree * (1.0 - f)), alpha);
       } else {
-        // Behind the hit the V rises as steeply as in front (a symmetric basin
-        // keeps the match unbiased), but a cell is only ever darkened here, so
-        // nothing behind an obstacle turns free.
-        const int target = static_cast<int>(kCellFree * (s / half_hole));
-        uint16_t* cell = grid->mutableCell(x, y);
-        if (target < *cell)
-          blend(cell, target, alpha);
+        // Behind the hit the V rises as steeply as in front, so that range noise
+        // blurs a wall symmetrically instead of pushing it away from the robot
+        // (which inflates the map); but it rises no further than unknown, so
+        // nothing behind an obstacle ever turns free.
+        const int target =
+            std::min(static_cast<int>(kCellFree * (s / half_hole)), static_cast<int>(kCellUnknown));
+        blend(grid->mutableCell(x, y), target, alpha);
       }
       return true;
     });

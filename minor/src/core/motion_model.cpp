@@ -13,12 +13,15 @@ Pose2D sampleMotion(const Pose2D& pose, const Pose2D& delta, const MotionNoise& 
   // smaller angle so that reversing does not count as a half turn of noise.
   const double r1 = std::min(std::abs(rot1), std::abs(normalizeAngle(rot1 - kPi)));
   const double r2 = std::min(std::abs(rot2), std::abs(normalizeAngle(rot2 - kPi)));
-  if (trans < 1e-6 && std::abs(delta.theta) < 1e-6) return pose.compose(delta);
+  if (trans < 1e-6 && std::abs(delta.theta) < 1e-6)
+    return pose.compose(delta);
 
-  const double sd_rot1 = std::sqrt(noise.rot_from_rot * r1 * r1 + noise.rot_from_trans * trans * trans);
+  const double sd_rot1 =
+      std::sqrt(noise.rot_from_rot * r1 * r1 + noise.rot_from_trans * trans * trans);
   const double sd_trans = std::sqrt(noise.trans_from_trans * trans * trans +
                                     noise.trans_from_rot * (r1 * r1 + r2 * r2));
-  const double sd_rot2 = std::sqrt(noise.rot_from_rot * r2 * r2 + noise.rot_from_trans * trans * trans);
+  const double sd_rot2 =
+      std::sqrt(noise.rot_from_rot * r2 * r2 + noise.rot_from_trans * trans * trans);
   const double n_rot1 = rot1 - rng->normal(sd_rot1);
   const double n_trans = trans - rng->normal(sd_trans);
   const double n_rot2 = rot2 - rng->normal(sd_rot2);

@@ -27,13 +27,16 @@ ParticleFilter::ParticleFilter(const SlamOptions& options)
 }
 
 ParticleFilter::~ParticleFilter() {
-  for (auto& p : particles_) releaseHistory(&p.history);
+  for (auto& p : particles_)
+    releaseHistory(&p.history);
 }
 
 void ParticleFilter::reset() {
-  for (auto& p : particles_) releaseHistory(&p.history);
+  for (auto& p : particles_)
+    releaseHistory(&p.history);
   particles_.assign(static_cast<size_t>(options_.particles), Particle());
-  for (auto& p : particles_) p.map = OccupancyGrid(options_.resolution);
+  for (auto& p : particles_)
+    p.map = OccupancyGrid(options_.resolution);
   last_odom_.reset();
   initialized_ = false;
   scan_count_ = 0;
@@ -42,9 +45,10 @@ void ParticleFilter::reset() {
 }
 
 UpdateResult ParticleFilter::addScan(const LaserScan& scan, const LaserMount& mount, double stamp,
-                                     const std::optional<Pose2D>& odom) {
+                                     const std::optional<Pose2D>& odom,
+                                     const Pose2D& sweep_motion) {
   ScanPoints points;
-  const ScanStatus status = convertScan(scan, mount, options_.scan, &points);
+  const ScanStatus status = convertScan(scan, mount, options_.scan, &points, sweep_motion);
   if (status != ScanStatus::kOk) {
     UpdateResult r;
     r.status = status;
@@ -77,7 +81,8 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
   }
 
   std::optional<Pose2D> delta;
-  if (odom && last_odom_) delta = last_odom_->between(*odom);
+  if (odom && last_odom_)
+    delta = last_odom_->between(*odom);
   std::vector<int> iterations(n, 0);
   pool_->parallelFor(n, [&](int i) {
     Particle& p = particles_[i];
@@ -90,10 +95,12 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
     if (m.fit.valid())
       p.log_weight -= m.fit.points * m.fit.normalized() / options_.likelihood_temperature;
   });
-  for (int it : iterations) result.iterations += it;
+  for (int it : iterations)
+    result.iterations += it;
 
   std::vector<double> lw(n);
-  for (int i = 0; i < n; ++i) lw[i] = particles_[i].log_weight;
+  for (int i = 0; i < n; ++i)
+    lw[i] = particles_[i].log_weight;
   std::vector<double> w = normalizeLogWeights(lw);
   neff_ = effectiveSampleSize(w);
   result.neff = neff_;
@@ -104,7 +111,8 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
   } else {
     // Keep log-weights near zero so that long runs never lose precision.
     const double top = particles_[best_].log_weight;
-    for (auto& p : particles_) p.log_weight -= top;
+    for (auto& p : particles_)
+      p.log_weight -= top;
   }
 
   pool_->parallelFor(n, [&](int i) {
@@ -125,9 +133,11 @@ void ParticleFilter::resample(std::vector<double>* weights, uint64_t scan_seed) 
   for (size_t m = 0; m < parents.size(); ++m) {
     next[m] = particles_[parents[m]];  // shares tiles and history, copies nothing big
     next[m].log_weight = 0.0;
-    if (new_best < 0 && parents[m] == best_) new_best = static_cast<int>(m);
+    if (new_best < 0 && parents[m] == best_)
+      new_best = static_cast<int>(m);
   }
-  for (auto& p : particles_) releaseHistory(&p.history);
+  for (auto& p : particles_)
+    releaseHistory(&p.history);
   particles_ = std::move(next);
   best_ = std::max(new_best, 0);
   neff_ = static_cast<double>(particles_.size());
@@ -135,7 +145,8 @@ void ParticleFilter::resample(std::vector<double>* weights, uint64_t scan_seed) 
 
 std::vector<double> ParticleFilter::weights() const {
   std::vector<double> lw(particles_.size());
-  for (size_t i = 0; i < lw.size(); ++i) lw[i] = particles_[i].log_weight;
+  for (size_t i = 0; i < lw.size(); ++i)
+    lw[i] = particles_[i].log_weight;
   return normalizeLogWeights(lw);
 }
 
@@ -154,7 +165,8 @@ std::array<double, 9> ParticleFilter::covariance() const {
     const double d[3] = {particles_[i].pose.x - mx, particles_[i].pose.y - my,
                          normalizeAngle(particles_[i].pose.theta - mt)};
     for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k) c[r * 3 + k] += w[i] * d[r] * d[k];
+      for (int k = 0; k < 3; ++k)
+        c[r * 3 + k] += w[i] * d[r] * d[k];
   }
   return c;
 }

@@ -3,9 +3,12 @@
 namespace minor {
 
 ThreadPool::ThreadPool(int threads) {
-  if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
-  if (threads <= 0) threads = 1;
-  for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { workerLoop(); });
+  if (threads <= 0)
+    threads = static_cast<int>(std::thread::hardware_concurrency());
+  if (threads <= 0)
+    threads = 1;
+  for (int i = 1; i < threads; ++i)
+    workers_.emplace_back([this] { workerLoop(); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -14,7 +17,8 @@ ThreadPool::~ThreadPool() {
     stop_ = true;
   }
   wake_.notify_all();
-  for (auto& t : workers_) t.join();
+  for (auto& t : workers_)
+    t.join();
 }
 
 void ThreadPool::runItems() {
@@ -28,7 +32,8 @@ void ThreadPool::runItems() {
     lock.lock();
     --busy_;
   }
-  if (busy_ == 0) done_.notify_all();
+  if (busy_ == 0)
+    done_.notify_all();
 }
 
 void ThreadPool::workerLoop() {
@@ -37,7 +42,8 @@ void ThreadPool::workerLoop() {
     {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
+      if (stop_)
+        return;
       seen = generation_;
     }
     runItems();
@@ -45,9 +51,11 @@ void ThreadPool::workerLoop() {
 }
 
 void ThreadPool::parallelFor(int n, const std::function<void(int)>& fn) {
-  if (n <= 0) return;
+  if (n <= 0)
+    return;
   if (workers_.empty() || n == 1) {
-    for (int i = 0; i < n; ++i) fn(i);
+    for (int i = 0; i < n; ++i)
+      fn(i);
     return;
   }
   {

@@ -3,10 +3,13 @@
 import json
 import os
 
+import numpy as np
+
 from minor import evaluate as ev
 from minor import map_io
 from minor import report
-from minor.trajectory import load_csv, save_csv, Trajectory
+from minor.trajectory import (interpolate, load_csv, save_csv, se2_compose, se2_inverse,
+                              Trajectory)
 
 
 def ground_truth_map_path(world_path):
@@ -15,13 +18,27 @@ def ground_truth_map_path(world_path):
     return base + "_map.yaml"
 
 
+def map_to_world_at_start(est, gt, fallback):
+    """The map frame is the base's pose at the first processed scan. Where the ground
+    truth covers that stamp, that is the true pose then (composed with the inverse of
+    the first estimate, the identity); otherwise the same at the first estimated pose
+    the ground truth covers, the recorder having started a little later."""
+    poses, valid = interpolate(gt, est.t)
+    if not valid.any():
+        return tuple(fallback)
+    i = int(np.argmax(valid))
+    return tuple(se2_compose(poses[i], se2_inverse(est.poses[i])))
+
+
 def score_run(out_dir, est_csv, gt_csv, world_start, gt_map_yaml=None, map_yaml=None,
               title="minor run"):
     """Scores an estimated trajectory (map frame) and map against the ground truth
-    (world frame). The map frame starts at the robot's true start pose, which is
-    therefore the map-to-world transform. Writes scores.json and report.md."""
+    (world frame); the unaligned scores use the true pose at the first scan as the
+    map-to-world transform (the world's start pose if the ground truth has no pose
+    then). Writes scores.json and report.md."""
     est = load_csv(est_csv)
     gt = load_csv(gt_csv)
+    world_start = map_to_world_at_start(est, gt, world_start)
     est_map = map_io.load_map(map_yaml) if map_yaml and os.path.exists(map_yaml) else None
     gt_map = map_io.load_map(gt_map_yaml) if gt_map_yaml and os.path.exists(gt_map_yaml) else None
     scores = ev.evaluate(est, gt_traj=gt, est_map=est_map, gt_map=gt_map,

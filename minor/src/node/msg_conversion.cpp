@@ -14,6 +14,7 @@ LaserScan fromMsg(const sensor_msgs::LaserScan& msg) {
   s.angle_increment = msg.angle_increment;
   s.range_min = msg.range_min;
   s.range_max = msg.range_max;
+  s.time_increment = msg.time_increment;
   s.ranges = msg.ranges;
   return s;
 }

@@ -15,7 +15,40 @@ void ScanProcessor::reset() {
   filter_.reset();
   map_to_odom_ = Pose2D();
   last_update_odom_.reset();
+  last_best_.reset();
+  prev_best_.reset();
   last_stamp_ = -1.0;
+}
+
+ros::Time ScanProcessor::sweepEnd(const sensor_msgs::LaserScan& scan) {
+  const double beams = scan.ranges.empty() ? 0.0 : static_cast<double>(scan.ranges.size() - 1);
+  const double span = std::isfinite(scan.time_increment) ? scan.time_increment * beams : 0.0;
+  // Sweeps longer than a second are not a spinning laser; treat them as instant.
+  return scan.header.stamp + ros::Duration(span > 0.0 && span < 1.0 ? span : 0.0);
+}
+
+Pose2D ScanProcessor::sweepMotion(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf,
+                                  const std::optional<Pose2D>& odom) const {
+  const ros::Time end = sweepEnd(scan);
+  if (end == scan.header.stamp)
+    return Pose2D();
+  if (odom) {
+    try {
+      const Pose2D at_end = poseFromTransform(
+          tf.lookupTransform(params_.odom_frame, params_.base_frame, end).transform);
+      return odom->between(at_end);
+    } catch (const tf2::TransformException&) {
+      // Odometry not there yet for the sweep's end: fall back to constant velocity.
+    }
+  }
+  if (!last_best_ || !prev_best_)
+    return Pose2D();
+  const double dt = last_best_->stamp - prev_best_->stamp;
+  if (dt <= 1e-6)
+    return Pose2D();
+  const Pose2D d = prev_best_->pose.between(last_best_->pose);
+  const double k = (end - scan.header.stamp).toSec() / dt;
+  return Pose2D(d.x * k, d.y * k, d.theta * k);
 }
 
 ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan,
@@ -70,7 +103,7 @@ ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan
   }
 
   const LaserMount mount = mountFromTransform(base_to_laser.transform);
-  last_update_ = filter_.addScan(fromMsg(scan), mount, stamp, odom);
+  last_update_ = filter_.addScan(fromMsg(scan), mount, stamp, odom, sweepMotion(scan, tf, odom));
   if (last_update_.status != ScanStatus::kOk) {
     message_ = std::string("scan rejected: ") + toString(last_update_.status);
     return Outcome::kRejected;
@@ -79,6 +112,8 @@ ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan
   if (odom)
     last_update_odom_ = odom;
   const Pose2D best = filter_.bestPose();
+  prev_best_ = last_best_;
+  last_best_ = StampedPose{stamp, best};
   map_to_odom_ = odom ? best.compose(odom->inverse()) : best;
   return Outcome::kProcessed;
 }

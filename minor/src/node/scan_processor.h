@@ -44,11 +44,19 @@ class ScanProcessor {
 
   void reset();
 
+  /// The end of a scan's sweep: its stamp plus (beams - 1) * time_increment.
+  static ros::Time sweepEnd(const sensor_msgs::LaserScan& scan);
+
  private:
+  Pose2D sweepMotion(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf,
+                     const std::optional<Pose2D>& odom) const;
+
   NodeParams params_;
   ParticleFilter filter_;
   Pose2D map_to_odom_;
   std::optional<Pose2D> last_update_odom_;
+  // The best pose at the last two processed scans, for deskewing without odometry.
+  std::optional<StampedPose> last_best_, prev_best_;
   double last_stamp_ = -1.0;
   bool using_odom_ = false;
   std::string message_;

@@ -30,9 +30,17 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
   pause_srv_ = pnh_.advertiseService("pause", &SlamNode::pauseService, this);
 
   // A queue of a few scans in the filter: tf may lag a little behind the laser.
-  scan_sub_.subscribe(nh_, "scan", 5);
   scan_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(
-      scan_sub_, tf_buffer_, params_.base_frame, 20, nh_);
+      tf_buffer_, params_.base_frame, 20, nh_);
+  // Scans pass through a plain subscriber first, so that a scan in a frame tf has
+  // never heard of is reported at once instead of waiting in the filter's queue.
+  scan_sub_ = nh_.subscribe<sensor_msgs::LaserScan>(
+      "scan", 5, [this](const sensor_msgs::LaserScan::ConstPtr& scan) {
+        if (!tf_buffer_._frameExists(scan->header.frame_id))
+          ROS_WARN_THROTTLE(5.0, "minor: scan frame '%s' is unknown to tf (no transform to %s)",
+                            scan->header.frame_id.c_str(), params_.base_frame.c_str());
+        scan_filter_->add(scan);
+      });
   scan_filter_->registerCallback(
       [this](const sensor_msgs::LaserScan::ConstPtr& scan) { scanCallback(scan); });
   scan_filter_->registerFailureCallback(
@@ -221,7 +229,6 @@ bool SlamNode::exportMap(nav_msgs::OccupancyGrid* map) {
   {
     std::lock_guard<std::mutex> lock(filter_mutex_);
     dense = exportGrid(processor_.filter().best().map);
-    map_changed_ = false;
   }
   toOccupancyGrid(dense, map);
   map->header.frame_id = params_.map_frame;
@@ -233,8 +240,9 @@ bool SlamNode::exportMap(nav_msgs::OccupancyGrid* map) {
 void SlamNode::publishMap(const ros::TimerEvent&) {
   {
     std::lock_guard<std::mutex> lock(filter_mutex_);
-    if (!map_changed_ || !processor_.filter().initialized())
+    if (!map_changed_)
       return;
+    map_changed_ = false;  // only publication clears it, so dynamic_map never starves /map
   }
   nav_msgs::OccupancyGrid map;
   exportMap(&map);

@@ -11,7 +11,6 @@
 #include <thread>
 
 #include <diagnostic_updater/diagnostic_updater.h>
-#include <message_filters/subscriber.h>
 #include <nav_msgs/GetMap.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
@@ -55,7 +54,7 @@ class SlamNode {
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
-  message_filters::Subscriber<sensor_msgs::LaserScan> scan_sub_;
+  ros::Subscriber scan_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> scan_filter_;
 
   ros::Publisher map_pub_, metadata_pub_, particles_pub_, pose_pub_, trajectory_pub_;

@@ -276,8 +276,10 @@ int main(int argc, char** argv) {
         }
         pending.push_back(scan);
       }
-      // A scan waits until tf has caught up with its stamp (tf may be written after it).
-      while (!pending.empty() && pending.front()->header.stamp.toSec() <= latest_tf) {
+      // A scan waits until tf has caught up with the end of its sweep (tf may be
+      // written after it).
+      while (!pending.empty() &&
+             minor::ScanProcessor::sweepEnd(*pending.front()).toSec() <= latest_tf) {
         processScan(*pending.front());
         pending.pop_front();
       }

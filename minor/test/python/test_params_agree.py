@@ -1,0 +1,254 @@
+"""The parameter defaults agree in three places (no ROS master):
+
+  * the code: `slam_offline --print-params` (name: value lines, from visitParams),
+  * the shipped minor/config/slam.yaml (exactly the defaults, name: value per line),
+  * the README's table between <!-- params:begin --> and <!-- params:end -->, rows
+    | `~name` | type | `default` | unit | meaning |
+
+Same names, same values (numbers compared numerically). The last tests check
+that the comparison itself catches a real mismatch, on edited temporary copies.
+"""
+
+import math
+import os
+import re
+import shutil
+import subprocess
+
+import pytest
+import yaml
+
+HERE = os.path.dirname(os.path.realpath(__file__))
+REPO = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
+CONFIG = os.path.join(REPO, "minor", "config", "slam.yaml")
+README = os.path.join(REPO, "README.md")
+BEGIN, END = "<!-- params:begin -->", "<!-- params:end -->"
+ROW = re.compile(r"^\s*\|\s*`~([A-Za-z0-9_]+)`\s*\|\s*([A-Za-z0-9_]+)\s*\|\s*`([^`]*)`\s*\|")
+TYPES = {"bool": (bool,), "int": (int,), "double": (int, float), "string": (str,)}
+
+
+def find_slam_offline():
+    env = os.environ.get("MINOR_SLAM_OFFLINE")
+    if env:
+        return env if os.access(env, os.X_OK) else None
+    built = os.path.join(REPO, "build", "ws", "devel", "lib", "minor", "slam_offline")
+    if os.access(built, os.X_OK):
+        return built
+    if shutil.which("catkin_find"):
+        try:
+            out = subprocess.run(["catkin_find", "minor", "slam_offline"], stdout=subprocess.PIPE,
+                                 stderr=subprocess.DEVNULL, universal_newlines=True, timeout=30)
+            for line in out.stdout.split():
+                if os.access(line, os.X_OK):
+                    return line
+        except (OSError, subprocess.SubprocessError):
+            pass
+    return None
+
+
+SLAM_OFFLINE = find_slam_offline()
+needs_binary = pytest.mark.skipif(
+    SLAM_OFFLINE is None,
+    reason="slam_offline is not built (run tools/setup.sh, or set MINOR_SLAM_OFFLINE)")
+
+
+def _value(text):
+    """A scalar as YAML reads it: 0.05 -> float, 10 -> int, true -> bool, map -> str."""
+    v = yaml.safe_load(text) if text.strip() else ""
+    if isinstance(v, str):
+        try:
+            return float(v)   # YAML 1.1 reads 5e-2 as a string; C++ streams may print it
+        except ValueError:
+            pass
+    return "" if v is None else v
+
+
+def parse_name_value(text, where):
+    """Ordered [(name, value)] of `name: value` lines; comments and blanks skipped."""
+    out = []
+    for number, line in enumerate(text.splitlines(), 1):
+        stripped = line.split(" #", 1)[0].rstrip()
+        if not stripped.strip() or stripped.lstrip().startswith("#") or stripped.strip() == "---":
+            continue
+        name, sep, value = stripped.partition(":")
+        assert sep and name.strip() and not line[0].isspace(), \
+            "%s:%d: not a 'name: value' line: %r" % (where, number, line)
+        out.append((name.strip(), _value(value)))
+    return out
+
+
+def parse_readme(text, where=README):
+    """Ordered [(name, value, type)] of the table rows between the markers."""
+    lines = text.splitlines()
+    begins = [i for i, l in enumerate(lines) if BEGIN in l]
+    ends = [i for i, l in enumerate(lines) if END in l]
+    assert len(begins) == 1 and len(ends) == 1 and begins[0] < ends[0], \
+        "%s: needs one %s line followed by one %s line" % (where, BEGIN, END)
+    rows = []
+    for line in lines[begins[0] + 1:ends[0]]:
+        m = ROW.match(line)
+        if m:
+            rows.append((m.group(1), _value(m.group(3)), m.group(2)))
+        elif line.strip().startswith("| `"):
+            raise AssertionError("%s: malformed parameter row: %r" % (where, line))
+    assert rows, "%s: no parameter rows between the markers" % where
+    return rows
+
+
+def same_value(a, b):
+    if isinstance(a, bool) or isinstance(b, bool):
+        return isinstance(a, bool) and isinstance(b, bool) and a == b
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return math.isclose(float(a), float(b), rel_tol=1e-9, abs_tol=1e-12)
+    return str(a) == str(b)
+
+
+def mismatches(reference, other, other_name, reference_name="code"):
+    """Differences of [(name, value)] `other` from `reference`, as readable strings."""
+    problems = []
+    ref, oth = dict(reference), dict(other)
+    for seq, label in ((reference, reference_name), (other, other_name)):
+        names = [n for n, _ in seq]
+        dups = sorted({n for n in names if names.count(n) > 1})
+        if dups:
+            problems.append("%s lists %s more than once" % (label, ", ".join(dups)))
+    for name in ref:
+        if name not in oth:
+            problems.append("%s lacks %s (%s: %r)" % (other_name, name, reference_name, ref[name]))
+        elif not same_value(ref[name], oth[name]):
+            problems.append("%s: %s is %r, %s: %r"
+                            % (other_name, name, oth[name], reference_name, ref[name]))
+    for name in oth:
+        if name not in ref:
+            problems.append("%s has %s, which %s does not have" % (other_name, name, reference_name))
+    return problems
+
+
+def read(path, hint):
+    if not os.path.isfile(path):
+        pytest.fail("%s does not exist; %s" % (path, hint))
+    with open(path) as f:
+        return f.read()
+
+
+@pytest.fixture(scope="module")
+def code_defaults():
+    res = subprocess.run([SLAM_OFFLINE, "--print-params"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, universal_newlines=True, timeout=60)
+    assert res.returncode == 0, res.stderr
+    params = parse_name_value(res.stdout, "slam_offline --print-params")
+    assert len(params) > 20, res.stdout
+    return params
+
+
+def config_params(path=None):
+    path = path or CONFIG
+    return parse_name_value(read(path, "it must hold the defaults: slam_offline --print-params"),
+                            path)
+
+
+def readme_rows(path=None):
+    path = path or README
+    return parse_readme(read(path, "its parameter table comes from "
+                                   "slam_offline --print-params-markdown"), path)
+
+
+@needs_binary
+def test_config_holds_the_code_defaults(code_defaults):
+    problems = mismatches(code_defaults, config_params(), "config/slam.yaml",
+                          "slam_offline --print-params")
+    assert not problems, "\n".join(problems)
+
+
+@needs_binary
+def test_readme_table_holds_the_code_defaults(code_defaults):
+    rows = readme_rows()
+    problems = mismatches(code_defaults, [(n, v) for n, v, _ in rows], "README.md",
+                          "slam_offline --print-params")
+    assert not problems, "\n".join(problems)
+
+
+def test_readme_types_match_values():
+    for name, value, type_name in readme_rows():
+        assert type_name in TYPES, "README.md: ~%s has unknown type %r" % (name, type_name)
+        ok = isinstance(value, TYPES[type_name]) and (type_name == "bool") == isinstance(value, bool)
+        assert ok, "README.md: ~%s is %s but its default is %r" % (name, type_name, value)
+
+
+def test_config_agrees_with_readme():
+    # Needs no binary: the two documents against each other.
+    problems = mismatches(config_params(), [(n, v) for n, v, _ in readme_rows()], "README.md",
+                          "config/slam.yaml")
+    assert not problems, "\n".join(problems)
+
+
+# --- the comparison catches real mismatches -----------------------------------
+
+SAMPLE = [("map_frame", "map"), ("use_odom", True), ("particles", 10), ("resolution", 0.05),
+          ("sigma_theta", 20.0), ("map_file", "minor_map")]
+
+
+def _sample_readme():
+    rows = ["| `~%s` | %s | `%s` | - | something |"
+            % (n, "bool" if isinstance(v, bool) else "int" if isinstance(v, int)
+               else "double" if isinstance(v, float) else "string",
+               ("true" if v else "false") if isinstance(v, bool) else v)
+            for n, v in SAMPLE]
+    return "\n".join(["# x", "| name | type | default | unit | meaning |", "|-|-|-|-|-|",
+                      BEGIN] + rows + [END, ""])
+
+
+def test_comparison_accepts_equal_numbers_in_other_spellings(tmp_path):
+    p = tmp_path / "slam.yaml"
+    p.write_text("# comment\nmap_frame: map\nuse_odom: true\nparticles: 10.0\nresolution: 5e-2\n"
+                 "sigma_theta: 20\nmap_file: minor_map\n")
+    assert mismatches(SAMPLE, config_params(str(p)), "copy") == []
+    r = tmp_path / "README.md"
+    r.write_text(_sample_readme())
+    assert mismatches(SAMPLE, [(n, v) for n, v, _ in readme_rows(str(r))], "copy") == []
+
+
+@pytest.mark.parametrize("edit, expect", [
+    (lambda t: t.replace("particles: 10", "particles: 11"), "particles"),
+    (lambda t: t.replace("resolution: 0.05\n", ""), "resolution"),
+    (lambda t: t + "no_such_param: 1\n", "no_such_param"),
+    (lambda t: t.replace("use_odom: true", "use_odom: false"), "use_odom"),
+    (lambda t: t.replace("map_file: minor_map", "map_file: other"), "map_file"),
+    (lambda t: t + "particles: 10\n", "more than once"),
+])
+def test_comparison_catches_config_mismatch(tmp_path, edit, expect):
+    # The shipped file when it exists (and has the sample's names), else a sample.
+    text = "".join("%s: %s\n" % (n, ("true" if v else "false") if isinstance(v, bool) else v)
+                   for n, v in SAMPLE)
+    if os.path.isfile(CONFIG):
+        with open(CONFIG) as f:
+            real = f.read()
+        if all(re.search(r"^%s: " % re.escape(n), real, re.M) for n, _ in SAMPLE):
+            text = real
+    original, edited = tmp_path / "original.yaml", tmp_path / "edited.yaml"
+    original.write_text(text)
+    edited.write_text(edit(text))
+    assert edit(text) != text, "the edit did not apply"
+    reference = config_params(str(original))
+    assert mismatches(reference, reference, "copy") == []
+    problems = mismatches(reference, config_params(str(edited)), "copy")
+    assert any(expect in pr for pr in problems), problems
+
+
+@pytest.mark.parametrize("edit, expect", [
+    (lambda t: t.replace("`10`", "`12`"), "particles"),
+    (lambda t: t.replace("`0.05`", "`0.1`", 1), "resolution"),
+    (lambda t: "\n".join(l for l in t.splitlines() if "`~map_file`" not in l), "map_file"),
+])
+def test_comparison_catches_readme_mismatch(tmp_path, edit, expect):
+    r = tmp_path / "README.md"
+    r.write_text(edit(_sample_readme()))
+    problems = mismatches(SAMPLE, [(n, v) for n, v, _ in readme_rows(str(r))], "copy")
+    assert any(expect in pr for pr in problems), problems
+
+
+def test_readme_without_markers_is_an_error(tmp_path):
+    r = tmp_path / "README.md"
+    r.write_text(_sample_readme().replace(END, ""))
+    with pytest.raises(AssertionError):
+        parse_readme(r.read_text(), str(r))

@@ -1,0 +1,268 @@
+#!/usr/bin/env python3
+"""rostest checks of slam_node (see slam_node.test), fed live by make_test_bag.py --live.
+
+Latched map consistent with map_metadata and dynamic_map, N particles, the
+future-dated map->odom tf, ~save_map files that a map_server reader loads,
+~pause and ~reset. Timeouts are generous; no tight timing is asserted.
+"""
+
+import os
+import shutil
+import subprocess
+import sys
+import threading
+import time
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+import tf2_ros
+from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped
+from nav_msgs.msg import MapMetaData, OccupancyGrid
+from nav_msgs.srv import GetMap
+from sensor_msgs.msg import LaserScan
+from std_srvs.srv import SetBool, Trigger
+from tf2_msgs.msg import TFMessage
+
+PKG_DIR = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
+try:
+    from minor.map_io import load_map
+except ImportError:
+    sys.path.insert(0, os.path.join(PKG_DIR, "src"))
+    from minor.map_io import load_map
+
+NODE = "/minor"
+PARTICLES = 5
+WAIT = 30.0      # s for the first message of anything
+SETTLE = 3.0     # s after ~pause for an in-flight scan and one last map to go out
+
+
+def known_cells(grid):
+    return int(np.count_nonzero(np.asarray(grid.data, dtype=np.int16) >= 0))
+
+
+class Recorder:
+    """Keeps the last message of a topic and counts them."""
+
+    def __init__(self, topic, cls):
+        self.lock = threading.Lock()
+        self.count = 0
+        self.last = None
+        self.last_wall = None
+        self.sub = rospy.Subscriber(topic, cls, self._cb, queue_size=10)
+
+    def _cb(self, msg):
+        with self.lock:
+            self.count += 1
+            self.last = msg
+            self.last_wall = time.time()
+
+    def snapshot(self):
+        with self.lock:
+            return self.count, self.last
+
+    def wait_count(self, count, timeout=WAIT, predicate=None):
+        """Waits until more than `count` messages came (the last satisfying predicate)."""
+        deadline = time.time() + timeout
+        while time.time() < deadline and not rospy.is_shutdown():
+            n, msg = self.snapshot()
+            if n > count and (predicate is None or predicate(msg)):
+                return msg
+            time.sleep(0.05)
+        return None
+
+
+class SlamNodeCheck(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("slam_node_check")
+        cls.tf_buffer = tf2_ros.Buffer()
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
+        cls.map = Recorder("map", OccupancyGrid)
+        cls.metadata = Recorder("map_metadata", MapMetaData)
+        cls.particles = Recorder("particles", PoseArray)
+        cls.scans = Recorder("scan", LaserScan)
+        cls.map_to_odom_lead = []  # stamp - now at reception, s
+        cls.tf_sub = rospy.Subscriber("/tf", TFMessage, cls._tf_cb, queue_size=100)
+        for name in ("dynamic_map", NODE + "/save_map", NODE + "/reset", NODE + "/pause"):
+            rospy.wait_for_service(name, timeout=WAIT)
+        cls.get_map = rospy.ServiceProxy("dynamic_map", GetMap)
+        cls.save_map = rospy.ServiceProxy(NODE + "/save_map", Trigger)
+        cls.reset = rospy.ServiceProxy(NODE + "/reset", Trigger)
+        cls.pause = rospy.ServiceProxy(NODE + "/pause", SetBool)
+        cls.map_file = rospy.get_param(NODE + "/map_file")
+
+    @classmethod
+    def tearDownClass(cls):
+        folder = os.path.dirname(cls.map_file)
+        if "minor_slam_node_test" in folder and os.path.isdir(folder):
+            shutil.rmtree(folder, ignore_errors=True)
+
+    @classmethod
+    def _tf_cb(cls, msg):
+        now = rospy.Time.now()
+        for t in msg.transforms:
+            if t.header.frame_id == "map" and t.child_frame_id == "odom":
+                cls.map_to_odom_lead.append((t.header.stamp - now).to_sec())
+
+    def tearDown(self):
+        self.pause(False)   # whatever a test did, leave the node running
+
+    def wait_for_map(self):
+        msg = self.map.wait_count(0, predicate=lambda m: known_cells(m) > 0)
+        self.assertIsNotNone(msg, "no non-empty map on /map within %.0f s" % WAIT)
+        return msg
+
+    def paused_snapshot(self):
+        """Pauses the node and waits until its last map went out; returns that map."""
+        self.wait_for_map()
+        self.assertTrue(self.pause(True).success)
+        time.sleep(SETTLE)
+        n, grid = self.map.snapshot()
+        time.sleep(1.5)   # longer than map_update_interval (1 s): nothing new while paused
+        self.assertEqual(self.map.snapshot()[0], n, "a map was published while paused")
+        return grid
+
+    def test_1_particles_and_pose(self):
+        self.assertEqual(rospy.get_param(NODE + "/particles"), PARTICLES)
+        cloud = self.particles.wait_count(0)
+        self.assertIsNotNone(cloud, "no PoseArray on /particles")
+        self.assertEqual(len(cloud.poses), PARTICLES)
+        self.assertEqual(cloud.header.frame_id, "map")
+        for p in cloud.poses:
+            q = p.orientation
+            self.assertAlmostEqual(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w, 1.0, places=3)
+        pose = rospy.wait_for_message("pose", PoseWithCovarianceStamped, timeout=WAIT)
+        self.assertEqual(pose.header.frame_id, "map")
+        self.assertGreaterEqual(pose.pose.covariance[0], 0.0)   # var(x)
+
+    def test_2_map_to_odom_is_future_dated(self):
+        deadline = time.time() + WAIT
+        while len(self.map_to_odom_lead) < 20 and time.time() < deadline:
+            time.sleep(0.1)
+        leads = list(self.map_to_odom_lead)
+        self.assertGreaterEqual(len(leads), 20, "map->odom is not being broadcast on /tf")
+        # transform_tolerance is 0.1 s: on average the stamp is ahead of our clock.
+        rospy.loginfo("map->odom lead over %d broadcasts: mean %.3f s, min %.3f s",
+                      len(leads), np.mean(leads), np.min(leads))
+        self.assertGreater(float(np.mean(leads)), 0.0, "map->odom stamps lag: %s" % leads[-10:])
+        # A lookup at "now" works without waiting for the next broadcast...
+        ahead = []
+        for _ in range(10):
+            asked = rospy.Time.now()
+            t = self.tf_buffer.lookup_transform("map", "odom", rospy.Time(0), rospy.Duration(5.0))
+            ahead.append((t.header.stamp - asked).to_sec())
+            self.tf_buffer.lookup_transform("map", "odom", rospy.Time.now(), rospy.Duration(5.0))
+            time.sleep(0.05)
+        # ...because the latest stamp is later than the time of the request.
+        self.assertGreater(float(np.mean(ahead)), 0.0, "latest map->odom not ahead: %s" % ahead)
+
+    def test_3_map_latched_consistent_saved(self):
+        grid = self.paused_snapshot()
+        info = grid.info
+        data = np.asarray(grid.data, dtype=np.int16)
+        self.assertEqual(grid.header.frame_id, "map")
+        self.assertEqual(len(data), info.width * info.height)
+        occupied = int(np.count_nonzero(data >= 65))
+        free = int(np.count_nonzero((data >= 0) & (data <= 25)))
+        rospy.loginfo("paused map: %dx%d, %d occupied, %d free", info.width, info.height,
+                      occupied, free)
+        self.assertGreater(occupied, 50, "too few occupied cells")
+        self.assertGreater(free, 500, "too few free cells")
+
+        # Latched: a subscriber that connects now, in another process, still gets it.
+        late = subprocess.run(
+            [sys.executable, "-c",
+             "import rospy\n"
+             "from nav_msgs.msg import OccupancyGrid\n"
+             "rospy.init_node('late_map_subscriber', anonymous=True)\n"
+             "m = rospy.wait_for_message('map', OccupancyGrid, timeout=10)\n"
+             "print(m.info.width, m.info.height, m.header.stamp.to_nsec())\n"],
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, timeout=40)
+        self.assertEqual(late.returncode, 0, "late subscriber got no map: " + late.stderr[-2000:])
+        self.assertEqual(late.stdout.split()[-3:],
+                         [str(info.width), str(info.height), str(grid.header.stamp.to_nsec())])
+
+        meta = self.metadata.snapshot()[1]
+        self.assertIsNotNone(meta, "no map_metadata")
+        self.assertEqual((meta.width, meta.height), (info.width, info.height))
+        self.assertAlmostEqual(meta.resolution, info.resolution, places=6)
+        self.assertAlmostEqual(meta.origin.position.x, info.origin.position.x, places=6)
+        self.assertAlmostEqual(meta.origin.position.y, info.origin.position.y, places=6)
+        self.assertAlmostEqual(meta.resolution, 0.05, places=6)
+
+        served = self.get_map().map
+        self.assertEqual((served.info.width, served.info.height), (info.width, info.height))
+        self.assertAlmostEqual(served.info.resolution, info.resolution, places=6)
+        self.assertAlmostEqual(served.info.origin.position.x, info.origin.position.x, places=6)
+        self.assertAlmostEqual(served.info.origin.position.y, info.origin.position.y, places=6)
+        self.assertEqual(known_cells(served), known_cells(grid))
+
+        for ext in (".pgm", ".yaml", ".png", ".minorgrid"):
+            if os.path.exists(self.map_file + ext):
+                os.remove(self.map_file + ext)
+        res = self.save_map()
+        self.assertTrue(res.success, res.message)
+        for ext in (".pgm", ".yaml", ".png", ".minorgrid"):
+            self.assertTrue(os.path.isfile(self.map_file + ext), "missing " + self.map_file + ext)
+            self.assertGreater(os.path.getsize(self.map_file + ext), 0)
+        loaded = load_map(self.map_file + ".yaml")
+        self.assertEqual(loaded.shape, (info.height, info.width))
+        self.assertAlmostEqual(loaded.resolution, info.resolution, places=5)
+        self.assertAlmostEqual(loaded.origin[0], info.origin.position.x, places=4)
+        self.assertAlmostEqual(loaded.origin[1], info.origin.position.y, places=4)
+        # map_saver's trinary thresholds (65 / 25), read back as map_server does.
+        grid2d = data.reshape(info.height, info.width)
+        expected = np.where(grid2d >= 65, 100, np.where((grid2d >= 0) & (grid2d <= 25), 0, -1))
+        self.assertTrue(np.array_equal(loaded.occupancy, expected),
+                        "saved map differs from /map in %d cells"
+                        % np.count_nonzero(loaded.occupancy != expected))
+
+    def test_4_pause_and_resume(self):
+        self.particles.wait_count(0)
+        self.assertTrue(self.pause(True).success)
+        time.sleep(1.0)   # a scan being processed may still finish
+        n_particles, n_scans = self.particles.snapshot()[0], self.scans.snapshot()[0]
+        time.sleep(3.0)
+        self.assertGreater(self.scans.snapshot()[0] - n_scans, 5, "scans stopped arriving")
+        self.assertEqual(self.particles.snapshot()[0], n_particles,
+                         "particles published while paused")
+        self.assertTrue(self.pause(False).success)
+        self.assertIsNotNone(self.particles.wait_count(n_particles, timeout=15.0),
+                             "no particles after resuming")
+
+    def test_5_reset(self):
+        self.wait_for_map()
+        # Map on for a while (the earlier tests paused): ~20 scans, 5 m of travel.
+        self.particles.wait_count(self.particles.snapshot()[0] + 20, timeout=20.0)
+        before = known_cells(self.get_map().map)
+        self.assertGreater(before, 1000)
+        self.assertTrue(self.pause(True).success)
+        time.sleep(1.0)
+        res = self.reset()
+        self.assertTrue(res.success, res.message)
+        reset_at = rospy.Time.now()
+        emptied = known_cells(self.get_map().map)
+        self.assertLess(emptied, 0.1 * before, "map not emptied by ~reset")
+
+        n_maps, n_particles = self.map.snapshot()[0], self.particles.snapshot()[0]
+        self.assertTrue(self.pause(False).success)
+        first = self.map.wait_count(n_maps, timeout=15.0,
+                                    predicate=lambda m: m.header.stamp > reset_at)
+        self.assertIsNotNone(first, "no map published after ~reset")
+        after = known_cells(first)
+        rospy.loginfo("known cells: %d before ~reset, %d right after, %d in the next map",
+                      before, emptied, after)
+        self.assertGreater(after, 0)
+        self.assertLess(after, before, "first map after ~reset (%d known cells) not smaller "
+                        "than before (%d)" % (after, before))
+        # And it keeps mapping.
+        self.assertIsNotNone(self.particles.wait_count(n_particles + 5, timeout=15.0))
+        later = self.map.wait_count(self.map.snapshot()[0], timeout=15.0)
+        self.assertIsNotNone(later, "mapping stopped after ~reset")
+        self.assertGreaterEqual(known_cells(later), after)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("minor", "slam_node_check", SlamNodeCheck, sys.argv)
