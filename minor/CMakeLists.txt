@@ -51,6 +51,7 @@ add_library(${PROJECT_NAME}_core
   src/core/scan_matcher.cpp
   src/core/sensor_model.cpp
   src/core/thread_pool.cpp
+  src/core/trajectory_map.cpp
 )
 target_link_libraries(${PROJECT_NAME}_core Threads::Threads)
 

@@ -28,6 +28,9 @@ odom_alpha3: 0.1
 odom_alpha4: 0.02
 minimum_travel_distance: 0
 minimum_travel_heading: 0
+occupied_threshold: 0.25
+occupied_peak_fraction: 0.4
+occupied_peak_radius: 2
 map_update_interval: 2
 transform_publish_period: 0.05
 transform_tolerance: 0.1

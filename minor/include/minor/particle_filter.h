@@ -12,6 +12,7 @@
 #include "minor/pose2d.h"
 #include "minor/slam_options.h"
 #include "minor/thread_pool.h"
+#include "minor/trajectory_map.h"
 
 namespace minor {
 
@@ -20,6 +21,7 @@ struct TrajectoryNode {
   double stamp;
   Pose2D pose;
   std::shared_ptr<const TrajectoryNode> parent;
+  std::shared_ptr<const CompactScan> scan;  // shared by all particles' nodes of one scan
 };
 
 struct StampedPose {
@@ -75,6 +77,9 @@ class ParticleFilter {
   double neff() const { return neff_; }
   /// The best particle's own history, oldest first.
   std::vector<StampedPose> bestTrajectory() const;
+  /// The best particle's history with its scans, oldest first: renderMap() draws
+  /// the map users see from it.
+  std::vector<PosedScan> bestScans() const;
   /// The odometry pose of the last processed scan, if any.
   std::optional<Pose2D> lastOdom() const { return last_odom_; }
 

@@ -67,11 +67,13 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
   // and copies made by resampling draw different noise.
   const uint64_t scan_seed = mixSeed(options_.seed ^ mixSeed(scan_count_ + 1));
 
+  const auto kept = std::make_shared<const CompactScan>(compactScan(points));
   if (!initialized_) {
     pool_->parallelFor(n, [&](int i) {
       Particle& p = particles_[i];
       updateMap(points, p.pose, options_.map, &p.map);
-      p.history = std::make_shared<const TrajectoryNode>(TrajectoryNode{stamp, p.pose, nullptr});
+      p.history =
+          std::make_shared<const TrajectoryNode>(TrajectoryNode{stamp, p.pose, nullptr, kept});
     });
     initialized_ = true;
     last_odom_ = odom;
@@ -118,7 +120,8 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
   pool_->parallelFor(n, [&](int i) {
     Particle& p = particles_[i];
     updateMap(points, p.pose, options_.map, &p.map);
-    p.history = std::make_shared<const TrajectoryNode>(TrajectoryNode{stamp, p.pose, p.history});
+    p.history =
+        std::make_shared<const TrajectoryNode>(TrajectoryNode{stamp, p.pose, p.history, kept});
   });
   last_odom_ = odom;
   ++scan_count_;
@@ -169,6 +172,14 @@ std::array<double, 9> ParticleFilter::covariance() const {
         c[r * 3 + k] += w[i] * d[r] * d[k];
   }
   return c;
+}
+
+std::vector<PosedScan> ParticleFilter::bestScans() const {
+  std::vector<PosedScan> out;
+  for (const TrajectoryNode* n = particles_[best_].history.get(); n; n = n->parent.get())
+    out.push_back({n->pose, n->scan});
+  std::reverse(out.begin(), out.end());
+  return out;
 }
 
 std::vector<StampedPose> ParticleFilter::bestTrajectory() const {

@@ -224,8 +224,11 @@ def map_quality(est_map, gt_map, map_to_world=None, tolerance_cells=1,
     agreement and coverage, all on the GT grid.
 
     precision: share of predicted occupied cells with a GT occupied cell
-    within ``tolerance_cells`` (8-neighbourhood); recall: share of GT occupied
-    cells with a predicted one within the tolerance. free_agreement: share of
+    within ``tolerance_cells`` (8-neighbourhood); recall: share of the GT
+    occupied cells the run saw (an observed estimate cell within the
+    tolerance: a surface the laser never faced cannot be mapped) with a
+    predicted one within the tolerance; recall_all: the same over every GT
+    occupied cell, and wall_coverage the share seen. free_agreement: share of
     the GT free cells the estimate has observed that it marks free;
     free_coverage: share of GT free cells the estimate has observed.
     """
@@ -239,11 +242,15 @@ def map_quality(est_map, gt_map, map_to_world=None, tolerance_cells=1,
     observed = grid >= 0
 
     n_pred = int(pred_occ.sum()) + n_outside
-    n_gt = int(gt_occ.sum())
+    n_gt_all = int(gt_occ.sum())
+    seen = gt_occ & dilate(observed, tolerance_cells)
+    n_gt = int(seen.sum())
     tp_pred = int((pred_occ & dilate(gt_occ, tolerance_cells)).sum())
-    tp_gt = int((gt_occ & dilate(pred_occ, tolerance_cells)).sum())
+    hit = gt_occ & dilate(pred_occ, tolerance_cells)
+    tp_gt = int((hit & seen).sum())
     precision = tp_pred / n_pred if n_pred else 0.0
     recall = tp_gt / n_gt if n_gt else 0.0
+    recall_all = int(hit.sum()) / n_gt_all if n_gt_all else 0.0
     f1 = 2 * precision * recall / (precision + recall) if precision + recall else 0.0
     n_free = int(gt_free.sum())
     n_free_obs = int((gt_free & observed).sum())
@@ -251,7 +258,9 @@ def map_quality(est_map, gt_map, map_to_world=None, tolerance_cells=1,
     return {"precision": float(precision), "recall": float(recall),
             "f1": float(f1), "tolerance_cells": int(tolerance_cells),
             "n_pred_occupied": n_pred, "n_pred_outside_gt": n_outside,
-            "n_gt_occupied": n_gt,
+            "n_gt_occupied": n_gt_all, "n_gt_occupied_seen": n_gt,
+            "recall_all": float(recall_all),
+            "wall_coverage": float(n_gt / n_gt_all) if n_gt_all else 0.0,
             "free_agreement": float(n_free_ok / n_free_obs) if n_free_obs else 0.0,
             "free_coverage": float(n_free_obs / n_free) if n_free else 0.0,
             "gt_resolution_m": float(gt_map.resolution),

@@ -18,7 +18,7 @@ std::string expandHome(const std::string& path) {
 
 }  // namespace
 
-bool saveMapFiles(const DenseMap& map, const std::string& base_in,
+bool saveMapFiles(const DenseMap& map, const DenseMap& grid, const std::string& base_in,
                   const std::vector<std::pair<double, double>>& trajectory, std::string* message) {
   const std::string base = expandHome(base_in);
   std::error_code ec;
@@ -28,7 +28,7 @@ bool saveMapFiles(const DenseMap& map, const std::string& base_in,
   std::string err;
   if (!saveMapServerFiles(map, base, SaveThresholds(), &err) ||
       !savePng(map, base + ".png", trajectory, &err) ||
-      !saveRawGrid(map, base + ".minorgrid", &err)) {
+      !saveRawGrid(grid, base + ".minorgrid", &err)) {
     *message = err;
     return false;
   }

@@ -10,10 +10,10 @@
 
 namespace minor {
 
-/// Writes base.pgm, base.yaml, base.png (with the trajectory drawn, if given) and
-/// base.minorgrid; creates the parent folder. `message` says what was written or
-/// what failed.
-bool saveMapFiles(const DenseMap& map, const std::string& base,
+/// Writes base.pgm, base.yaml and base.png (with the trajectory drawn, if given)
+/// of the rendered `map`, and base.minorgrid of TinySLAM's `grid`; creates the
+/// parent folder. `message` says what was written or what failed.
+bool saveMapFiles(const DenseMap& map, const DenseMap& grid, const std::string& base,
                   const std::vector<std::pair<double, double>>& trajectory, std::string* message);
 
 }  // namespace minor

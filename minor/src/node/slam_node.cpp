@@ -18,6 +18,7 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
       tf_buffer_(ros::Duration(30.0)),
       tf_listener_(tf_buffer_),
       processor_(params) {
+  render_options_ = renderOptions(params_);
   map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   metadata_pub_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
   particles_pub_ = nh_.advertise<geometry_msgs::PoseArray>("particles", 1);
@@ -225,11 +226,13 @@ void SlamNode::publishTransform(const ros::TimerEvent&) {
 }
 
 bool SlamNode::exportMap(nav_msgs::OccupancyGrid* map) {
-  DenseMap dense;
+  std::vector<PosedScan> scans;
   {
     std::lock_guard<std::mutex> lock(filter_mutex_);
-    dense = exportGrid(processor_.filter().best().map);
+    scans = processor_.filter().bestScans();
   }
+  // Rendered outside the lock: the scans are shared, immutable, and kept alive here.
+  const DenseMap dense = renderMap(scans, params_.slam.resolution, render_options_);
   toOccupancyGrid(dense, map);
   map->header.frame_id = params_.map_frame;
   map->header.stamp = ros::Time::now();
@@ -251,16 +254,22 @@ void SlamNode::publishMap(const ros::TimerEvent&) {
 }
 
 bool SlamNode::saveMap(std::string* message) {
-  DenseMap dense;
+  std::vector<PosedScan> scans;
+  DenseMap grid;
+  std::vector<std::pair<double, double>> path;
   {
     std::lock_guard<std::mutex> lock(filter_mutex_);
     if (!processor_.filter().initialized()) {
       *message = "no map yet: no scan has been processed";
       return false;
     }
-    dense = exportGrid(processor_.filter().best().map);
+    scans = processor_.filter().bestScans();
+    grid = exportGrid(processor_.filter().best().map);
   }
-  return saveMapFiles(dense, params_.map_file, {}, message);
+  for (const PosedScan& s : scans)
+    path.emplace_back(s.pose.x, s.pose.y);
+  return saveMapFiles(renderMap(scans, params_.slam.resolution, render_options_), grid,
+                      params_.map_file, path, message);
 }
 
 bool SlamNode::dynamicMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Response& res) {

@@ -66,6 +66,7 @@ class SlamNode {
   std::mutex filter_mutex_;
   ScanProcessor processor_;
   bool map_changed_ = false;
+  RenderOptions render_options_;
 
   // Scans waiting for the worker; the oldest is dropped when full.
   std::mutex queue_mutex_;

@@ -305,7 +305,9 @@ int main(int argc, char** argv) {
   for (const auto& p : traj)
     xy.emplace_back(p.pose.x, p.pose.y);
   std::string message;
-  if (!minor::saveMapFiles(minor::exportGrid(pf.best().map), out_dir + "/map", xy, &message)) {
+  const minor::RenderOptions render = minor::renderOptions(params);
+  if (!minor::saveMapFiles(minor::renderMap(pf.bestScans(), params.slam.resolution, render),
+                           minor::exportGrid(pf.best().map), out_dir + "/map", xy, &message)) {
     std::cerr << "slam_offline: " << message << "\n";
     return 4;
   }

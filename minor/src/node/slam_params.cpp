@@ -49,6 +49,14 @@ std::string loadParams(const ParamSource& source, NodeParams* p) {
   return err.str();
 }
 
+RenderOptions renderOptions(const NodeParams& params) {
+  RenderOptions r;
+  r.occupied_threshold = params.occupied_threshold;
+  r.peak_fraction = params.occupied_peak_fraction;
+  r.peak_radius = params.occupied_peak_radius;
+  return r;
+}
+
 std::string formatParams(NodeParams params) {
   std::ostringstream out;
   visitParams(params, [&](const char* name, auto& field, const char*, const char*) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "minor/slam_options.h"
+#include "minor/trajectory_map.h"
 #include "param_source.h"
 
 namespace minor {
@@ -23,6 +24,9 @@ struct NodeParams {
   double transform_tolerance = 0.1;        // s
   int scan_queue_size = 2;
   double sigma_theta_deg = 20.0;
+  double occupied_threshold = 0.25;
+  double occupied_peak_fraction = 0.4;
+  int occupied_peak_radius = 2;
   std::string map_file = "minor_map";
   bool save_map_on_exit = false;
 
@@ -67,6 +71,11 @@ void visitParams(NodeParams& p, F&& f) {
     "odometry travel between filter updates (0: every scan)");
   f("minimum_travel_heading", p.minimum_travel_heading, "rad",
     "odometry rotation between filter updates (0: every scan)");
+  f("occupied_threshold", p.occupied_threshold, "",
+    "published map: occupied where this share of the beams reaching a cell ended in it");
+  f("occupied_peak_fraction", p.occupied_peak_fraction, "",
+    "published map: occupied cells need this share of the most hits nearby (0: off)");
+  f("occupied_peak_radius", p.occupied_peak_radius, "cells", "neighbourhood of that peak");
   f("map_update_interval", p.map_update_interval, "s", "period of map publication");
   f("transform_publish_period", p.transform_publish_period, "s", "period of the map->odom tf");
   f("transform_tolerance", p.transform_tolerance, "s", "how far the map->odom tf is future-dated");
@@ -79,6 +88,9 @@ void visitParams(NodeParams& p, F&& f) {
 /// Reads every parameter (missing ones keep their defaults) and derives the core's
 /// options. Returns a message for values out of range, or "".
 std::string loadParams(const ParamSource& source, NodeParams* params);
+
+/// How the published map is drawn from the best particle's scans.
+RenderOptions renderOptions(const NodeParams& params);
 
 /// `name: value` lines of the given parameters, as a shipped YAML would hold them.
 std::string formatParams(NodeParams params);

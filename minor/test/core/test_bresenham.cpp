@@ -26,7 +26,8 @@ Cells reference(int x0, int y0, int x1, int y1) {
   Cells c;
   const int dx = x1 - x0, dy = y1 - y0;
   const int n = std::max(std::abs(dx), std::abs(dy));
-  if (n == 0) return {{x0, y0}};
+  if (n == 0)
+    return {{x0, y0}};
   for (int i = 0; i <= n; ++i) {
     if (std::abs(dx) >= std::abs(dy)) {
       const int x = x0 + (dx > 0 ? i : -i);

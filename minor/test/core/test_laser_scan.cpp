@@ -67,12 +67,12 @@ TEST(ConvertScan, GeometrySweep) {
     double angle_min, increment;
   };
   const Case cases[] = {
-      {360, -kPi, kPi / 180},                // the report's LDS-01
-      {360, 0.0, 2 * kPi / 360},             // the TurtleBot3 driver's 0..2pi
-      {180, -kPi / 2, kPi / 180},            // Radish logs
-      {682, -2.0944, 4.1888 / 681},          // Hokuyo URG-04LX
-      {1081, -2.3562, 4.7124 / 1080},        // UTM-30LX
-      {360, kPi, -kPi / 180},                // clockwise laser
+      {360, -kPi, kPi / 180},          // the report's LDS-01
+      {360, 0.0, 2 * kPi / 360},       // the TurtleBot3 driver's 0..2pi
+      {180, -kPi / 2, kPi / 180},      // Radish logs
+      {682, -2.0944, 4.1888 / 681},    // Hokuyo URG-04LX
+      {1081, -2.3562, 4.7124 / 1080},  // UTM-30LX
+      {360, kPi, -kPi / 180},          // clockwise laser
   };
   for (const Case& c : cases) {
     for (bool upside_down : {false, true}) {
@@ -110,7 +110,8 @@ TEST(ConvertScan, Rep117RangeRules) {
   EXPECT_EQ(pts.hits.size(), 2u);        // 1.0 and 3.5 (range_max is inclusive)
   EXPECT_EQ(pts.clear_ends.size(), 2u);  // +inf and the driver's 9.0 > range_max
   EXPECT_EQ(pts.invalid_beams, 4);       // NaN, -inf, 0.0, below range_min
-  for (const Point2D& e : pts.clear_ends) EXPECT_NEAR(std::hypot(e.x, e.y), 2.0, 1e-9);
+  for (const Point2D& e : pts.clear_ends)
+    EXPECT_NEAR(std::hypot(e.x, e.y), 2.0, 1e-9);
 
   opt.no_return_clear_range = 0.0;  // no-return beams then clear nothing
   ASSERT_EQ(convertScan(s, LaserMount(), opt, &pts), ScanStatus::kOk);

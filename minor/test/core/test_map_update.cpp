@@ -25,12 +25,15 @@ TEST(MapUpdate, HitTurnsOccupiedRayFreeAndBeyondStaysUnknown) {
   MapUpdateOptions opt;
   // Cell centres: the robot at the middle of cell (0, 0), the hit in cell (40, 0).
   const Pose2D pose(0.025, 0.025, 0.0);
-  for (int i = 0; i < 30; ++i) updateMap(singleBeam(2.0), pose, opt, &g);
+  for (int i = 0; i < 30; ++i)
+    updateMap(singleBeam(2.0), pose, opt, &g);
   const int hit = g.cellIndex(2.025);
   EXPECT_LT(g.value(hit, 0), 6000) << "hit cell must be near occupied";
-  for (int x = 0; x < hit - 2; ++x) EXPECT_GT(g.value(x, 0), 60000) << "ray cell " << x;
+  for (int x = 0; x < hit - 2; ++x)
+    EXPECT_GT(g.value(x, 0), 60000) << "ray cell " << x;
   // Behind the hit: never lighter than unknown, far cells untouched.
-  for (int x = hit + 1; x < hit + 10; ++x) EXPECT_LE(g.value(x, 0), kCellUnknown) << x;
+  for (int x = hit + 1; x < hit + 10; ++x)
+    EXPECT_LE(g.value(x, 0), kCellUnknown) << x;
   EXPECT_FALSE(g.observed(hit + 5, 0));
   EXPECT_EQ(g.value(hit + 20, 0), kCellUnknown);
   // Cells off the beam are untouched.
@@ -62,12 +65,14 @@ TEST(MapUpdate, ObstacleSeenFromBehindTheWallIsNotErased) {
   // A wall at x = 2 seen from the left; a second robot on the right sees the same wall.
   OccupancyGrid g(0.05);
   MapUpdateOptions opt;
-  for (int i = 0; i < 20; ++i) updateMap(singleBeam(2.0), Pose2D(0.025, 0.025, 0.0), opt, &g);
+  for (int i = 0; i < 20; ++i)
+    updateMap(singleBeam(2.0), Pose2D(0.025, 0.025, 0.0), opt, &g);
   const int wall = g.cellIndex(2.025);
   const uint16_t before = g.value(wall, 0);
   ScanPoints from_right;
   from_right.hits.push_back({1.0, 0.0});
-  for (int i = 0; i < 20; ++i) updateMap(from_right, Pose2D(3.025, 0.025, kPi), opt, &g);
+  for (int i = 0; i < 20; ++i)
+    updateMap(from_right, Pose2D(3.025, 0.025, kPi), opt, &g);
   EXPECT_LE(g.value(wall, 0), before + 200);
   EXPECT_LT(g.value(wall, 0), 8000);
 }

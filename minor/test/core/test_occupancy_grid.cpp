@@ -46,7 +46,8 @@ TEST(OccupancyGrid, GrowthKeepsCellsAtTheirWorldCoordinates) {
 
 TEST(OccupancyGrid, CopyOnWrite) {
   OccupancyGrid a(0.05);
-  for (int x = 0; x < 200; ++x) *a.mutableCell(x, 0) = 1000;  // 4 tiles
+  for (int x = 0; x < 200; ++x)
+    *a.mutableCell(x, 0) = 1000;  // 4 tiles
   OccupancyGrid b = a;
   EXPECT_EQ(a.sharedTileCount(), 4u);
   EXPECT_TRUE(b.sharesTileWith(a, 10, 0));
@@ -74,13 +75,14 @@ TEST(MapExport, OccupancyValuesAndBounds) {
   EXPECT_NEAR(m.origin_y, 0.5, 1e-12);
   EXPECT_EQ(m.occupancy[0], 100);
   EXPECT_EQ(m.occupancy[1], 0);
-  EXPECT_EQ(m.occupancy[2], -1);            // never observed
-  EXPECT_EQ(m.occupancy[3 * 3 + 2], 50);    // observed at the midpoint
+  EXPECT_EQ(m.occupancy[2], -1);          // never observed
+  EXPECT_EQ(m.occupancy[3 * 3 + 2], 50);  // observed at the midpoint
 }
 
 TEST(MapExport, RawGridRoundTripIsLossless) {
   OccupancyGrid g(0.05);
-  for (int i = -70; i < 90; ++i) *g.mutableCell(i, i / 3) = static_cast<uint16_t>(i * 300 + 30000);
+  for (int i = -70; i < 90; ++i)
+    *g.mutableCell(i, i / 3) = static_cast<uint16_t>(i * 300 + 30000);
   *g.mutableCell(0, 40) = 0;
   const minor::DenseMap m = minor::exportGrid(g);
   const std::string path = ::testing::TempDir() + "/grid.minorgrid";

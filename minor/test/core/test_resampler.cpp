@@ -33,16 +33,19 @@ TEST(Resampler, LowVarianceCountsMatchTheWeights) {
     const std::vector<int> parents = lowVarianceResample(w, rng.uniform());
     ASSERT_EQ(parents.size(), w.size());
     std::vector<int> count(w.size(), 0);
-    for (int p : parents) ++count[p];
+    for (int p : parents)
+      ++count[p];
     for (size_t i = 0; i < w.size(); ++i) {
       EXPECT_GE(count[i], std::floor(n * w[i] - 1e-9));
       EXPECT_LE(count[i], std::ceil(n * w[i] + 1e-9));
       total[i] += count[i];
     }
-    for (size_t m = 1; m < parents.size(); ++m) EXPECT_LE(parents[m - 1], parents[m]);
+    for (size_t m = 1; m < parents.size(); ++m)
+      EXPECT_LE(parents[m - 1], parents[m]);
   }
   // Unbiased: the mean count is N w.
-  for (size_t i = 0; i < w.size(); ++i) EXPECT_NEAR(total[i] / trials, n * w[i], 0.02) << i;
+  for (size_t i = 0; i < w.size(); ++i)
+    EXPECT_NEAR(total[i] / trials, n * w[i], 0.02) << i;
 }
 
 TEST(Resampler, HeavyParticleAlwaysSurvives) {
@@ -55,7 +58,8 @@ TEST(Resampler, HeavyParticleAlwaysSurvives) {
 
 TEST(Rng, DeterministicAndRoughlyNormal) {
   Rng a(123), b(123);
-  for (int i = 0; i < 100; ++i) EXPECT_EQ(a.next(), b.next());
+  for (int i = 0; i < 100; ++i)
+    EXPECT_EQ(a.next(), b.next());
   Rng r(5);
   double sum = 0, sq = 0;
   const int n = 200000;

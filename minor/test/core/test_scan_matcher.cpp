@@ -30,7 +30,8 @@ ScanPoints lds01Points(const SyntheticWorld& w, const Pose2D& pose) {
 OccupancyGrid mapFrom(const SyntheticWorld& w, const std::vector<Pose2D>& poses) {
   OccupancyGrid g(0.05);
   for (int rep = 0; rep < 10; ++rep)
-    for (const Pose2D& p : poses) updateMap(lds01Points(w, p), p, MapUpdateOptions(), &g);
+    for (const Pose2D& p : poses)
+      updateMap(lds01Points(w, p), p, MapUpdateOptions(), &g);
   return g;
 }
 
@@ -58,8 +59,10 @@ TEST(SensorModel, LowestAtTheTruePose) {
   for (double dx : {-0.15, -0.05, 0.0, 0.05, 0.15})
     for (double dy : {-0.15, -0.05, 0.0, 0.05, 0.15})
       for (double dt : {-0.1, 0.0, 0.1}) {
-        if (dx == 0.0 && dy == 0.0 && dt == 0.0) continue;
-        const ScanFit off = scoreScan(g, pts.match, Pose2D(truth.x + dx, truth.y + dy, truth.theta + dt));
+        if (dx == 0.0 && dy == 0.0 && dt == 0.0)
+          continue;
+        const ScanFit off =
+            scoreScan(g, pts.match, Pose2D(truth.x + dx, truth.y + dy, truth.theta + dt));
         EXPECT_LT(at_truth.value, off.value) << dx << " " << dy << " " << dt;
       }
 }

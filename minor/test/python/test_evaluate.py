@@ -431,3 +431,18 @@ def test_script_runs_from_source_tree(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert "RMSE" in proc.stdout
     assert json.loads((tmp_path / "s.json").read_text())["ate"]["n"] == len(est)
+
+
+def test_map_recall_counts_only_walls_the_run_saw():
+    gt = _room()
+    est_occ = gt.occupancy.copy()
+    # The run never explored the right third: unknown there, right wall included.
+    est_occ[:, 40:] = -1
+    q = map_quality(MapData(est_occ, gt.resolution, gt.origin), gt)
+    assert q["precision"] == 1.0
+    assert q["recall"] == 1.0  # every wall it saw is in the map
+    assert q["recall_all"] < 0.8 and q["wall_coverage"] < 0.8
+    # A seen wall that the map misses still counts against it.
+    est_occ[34, 5:39] = 0
+    q = map_quality(MapData(est_occ, gt.resolution, gt.origin), gt)
+    assert q["recall"] < 0.8
