@@ -5,6 +5,7 @@ map_frame: map
 odom_frame: odom
 base_frame: base_footprint
 use_odom: true
+predict_motion: false
 particles: 10
 resolution: 0.05
 seed: 0

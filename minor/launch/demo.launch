@@ -13,7 +13,8 @@
   <arg name="range_noise" default="true" doc="LDS-01 data-sheet range noise"/>
   <arg name="sweep_skew" default="true" doc="beams cast along the sweep"/>
   <arg name="params" default="$(find minor)/config/slam.yaml" doc="YAML file of node parameters"/>
-  <arg name="record" default="false" doc="also record a bag to out/run.bag"/>
+  <arg name="record" default="false" doc="also record a bag of the run"/>
+  <arg name="bag_file" default="$(arg out)/run.bag" doc="where record writes (its folder must exist)"/>
   <arg name="stop_when_done" default="true" doc="shut the launch down once the run is scored"/>
 
   <include file="$(find minor)/launch/sim.launch">
@@ -48,5 +49,5 @@
   </node>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="record"
-        args="-O $(arg out)/run.bag /scan /tf /tf_static /odom /ground_truth/odom /clock"/>
+        args="-O $(arg bag_file) /scan /tf /tf_static /odom /ground_truth/odom /clock"/>
 </launch>

@@ -7,6 +7,10 @@
 
 namespace minor {
 
+/// The map spans at most this far from its origin in x and y (m); beams beyond it
+/// are not mapped.
+constexpr double kMaxMapRadius = 2000.0;
+
 struct MapUpdateOptions {
   /// Width of the hole dug around each hit, TinySLAM's V-shaped profile (m).
   double hole_width = 0.3;

@@ -31,6 +31,9 @@ struct StampedPose {
 
 struct Particle {
   Pose2D pose;
+  /// This particle's own motion over the last scan interval, for the
+  /// constant-velocity prediction used without odometry.
+  Pose2D last_motion;
   double log_weight = 0.0;
   ScanFit last_fit;
   OccupancyGrid map;
@@ -90,6 +93,8 @@ class ParticleFilter {
   std::unique_ptr<ThreadPool> pool_;
   std::vector<Particle> particles_;
   std::optional<Pose2D> last_odom_;
+  double last_stamp_ = 0.0;
+  double last_interval_ = 0.0;
   bool initialized_ = false;
   size_t scan_count_ = 0;
   int best_ = 0;

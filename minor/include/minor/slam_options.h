@@ -22,6 +22,10 @@ struct SlamOptions {
   /// With odometry, motion noise is sampled from `motion`; without, every particle
   /// starts its search where it was.
   bool use_odom = true;
+  /// Without odometry, start each particle's search where its own last motion
+  /// (constant velocity) would take it, rather than where it was (the report's
+  /// choice, kept as the default).
+  bool predict_motion = false;
   uint64_t seed = 0;
   int threads = 0;  // 0: one per hardware thread
 

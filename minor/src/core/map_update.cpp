@@ -13,6 +13,10 @@ int blendFactor(double quality) {
   return std::clamp(static_cast<int>(std::lround(quality * 256.0)), 0, 256);
 }
 
+inline bool insideMapArea(const Point2D& p) {
+  return std::abs(p.x) <= kMaxMapRadius && std::abs(p.y) <= kMaxMapRadius;  // false for NaN
+}
+
 inline void blend(uint16_t* cell, int target, int alpha) {
   *cell = static_cast<uint16_t>(((256 - alpha) * static_cast<int>(*cell) + alpha * target) >> 8);
 }
@@ -22,6 +26,10 @@ inline void blend(uint16_t* cell, int target, int alpha) {
 void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOptions& options,
                OccupancyGrid* grid) {
   const Point2D o = pose.transform(scan.origin);
+  // A pose or beam outside the mappable area (NaN, or kMaxMapRadius away) would
+  // make the grid grow without bound: such scans and beams are left out.
+  if (!insideMapArea(o))
+    return;
   const int ox = grid->cellIndex(o.x), oy = grid->cellIndex(o.y);
   const int alpha = blendFactor(options.quality);
   const int alpha_free = blendFactor(options.no_return_quality);
@@ -39,14 +47,22 @@ void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOption
     hi_x = std::max(hi_x, cx);
     hi_y = std::max(hi_y, cy);
   };
-  std::vector<Point2D> hits(scan.hits.size()), clears(scan.clear_ends.size());
-  for (size_t i = 0; i < hits.size(); ++i) {
-    hits[i] = pose.transform(scan.hits[i]);
-    extend(hits[i], half_hole);
+  std::vector<Point2D> hits, clears;
+  hits.reserve(scan.hits.size());
+  clears.reserve(scan.clear_ends.size());
+  for (const Point2D& b : scan.hits) {
+    const Point2D h = pose.transform(b);
+    if (!insideMapArea(h))
+      continue;
+    hits.push_back(h);
+    extend(h, half_hole);
   }
-  for (size_t i = 0; i < clears.size(); ++i) {
-    clears[i] = pose.transform(scan.clear_ends[i]);
-    extend(clears[i], 0.0);
+  for (const Point2D& b : scan.clear_ends) {
+    const Point2D c = pose.transform(b);
+    if (!insideMapArea(c))
+      continue;
+    clears.push_back(c);
+    extend(c, 0.0);
   }
   grid->reserve(lo_x, lo_y, hi_x, hi_y);
 

@@ -38,6 +38,7 @@ void ParticleFilter::reset() {
   for (auto& p : particles_)
     p.map = OccupancyGrid(options_.resolution);
   last_odom_.reset();
+  last_stamp_ = last_interval_ = 0.0;
   initialized_ = false;
   scan_count_ = 0;
   best_ = 0;
@@ -77,6 +78,8 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
     });
     initialized_ = true;
     last_odom_ = odom;
+    last_stamp_ = stamp;
+    last_interval_ = 0.0;
     ++scan_count_;
     result.neff = neff_;
     return result;
@@ -85,13 +88,32 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
   std::optional<Pose2D> delta;
   if (odom && last_odom_)
     delta = last_odom_->between(*odom);
+  // Without odometry: each particle's own last motion, scaled to this interval
+  // (bounded, so that a gap in the data does not fling the particles away).
+  const double interval = stamp - last_stamp_;
+  const bool predict = !odom && options_.predict_motion && last_interval_ > 1e-6 && interval > 0.0;
+  const double scale = predict ? std::min(interval / last_interval_, 2.0) : 0.0;
   std::vector<int> iterations(n, 0);
   pool_->parallelFor(n, [&](int i) {
     Particle& p = particles_[i];
     Rng rng(mixSeed(scan_seed + static_cast<uint64_t>(i)));
-    const Pose2D start = delta ? sampleMotion(p.pose, *delta, options_.motion, &rng) : p.pose;
+    const Pose2D before = p.pose;
+    Pose2D start = p.pose;
+    if (delta) {
+      start = sampleMotion(p.pose, *delta, options_.motion, &rng);
+    } else if (predict) {
+      // At most a robot's worth of motion per scan, so that one bad match cannot
+      // snowball through the prediction.
+      const Pose2D& v = p.last_motion;
+      const double len = std::hypot(v.x, v.y) * scale;
+      const double k = len > 0.5 ? 0.5 / len : 1.0;
+      start = sampleMotion(
+          p.pose, Pose2D(v.x * scale * k, v.y * scale * k, std::clamp(v.theta * scale, -0.8, 0.8)),
+          options_.motion, &rng);
+    }
     const MatchResult m = matchScan(p.map, points.match, start, options_.matcher, &rng);
     p.pose = m.pose;
+    p.last_motion = before.between(m.pose);
     p.last_fit = m.fit;
     iterations[i] = m.iterations;
     if (m.fit.valid())
@@ -124,6 +146,8 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
         std::make_shared<const TrajectoryNode>(TrajectoryNode{stamp, p.pose, p.history, kept});
   });
   last_odom_ = odom;
+  last_interval_ = interval;
+  last_stamp_ = stamp;
   ++scan_count_;
   return result;
 }

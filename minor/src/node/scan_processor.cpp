@@ -15,8 +15,6 @@ void ScanProcessor::reset() {
   filter_.reset();
   map_to_odom_ = Pose2D();
   last_update_odom_.reset();
-  last_best_.reset();
-  prev_best_.reset();
   last_stamp_ = -1.0;
 }
 
@@ -32,23 +30,17 @@ Pose2D ScanProcessor::sweepMotion(const sensor_msgs::LaserScan& scan, const tf2:
   const ros::Time end = sweepEnd(scan);
   if (end == scan.header.stamp)
     return Pose2D();
-  if (odom) {
-    try {
-      const Pose2D at_end = poseFromTransform(
-          tf.lookupTransform(params_.odom_frame, params_.base_frame, end).transform);
-      return odom->between(at_end);
-    } catch (const tf2::TransformException&) {
-      // Odometry not there yet for the sweep's end: fall back to constant velocity.
-    }
+  // Only odometry deskews: deskewing with the filter's own velocity estimate feeds
+  // its errors back into the next scan and oscillates.
+  if (!odom)
+    return Pose2D();
+  try {
+    const Pose2D at_end = poseFromTransform(
+        tf.lookupTransform(params_.odom_frame, params_.base_frame, end).transform);
+    return odom->between(at_end);
+  } catch (const tf2::TransformException&) {
+    return Pose2D();  // odometry not there yet for the sweep's end
   }
-  if (!last_best_ || !prev_best_)
-    return Pose2D();
-  const double dt = last_best_->stamp - prev_best_->stamp;
-  if (dt <= 1e-6)
-    return Pose2D();
-  const Pose2D d = prev_best_->pose.between(last_best_->pose);
-  const double k = (end - scan.header.stamp).toSec() / dt;
-  return Pose2D(d.x * k, d.y * k, d.theta * k);
 }
 
 ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan,
@@ -112,8 +104,6 @@ ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan
   if (odom)
     last_update_odom_ = odom;
   const Pose2D best = filter_.bestPose();
-  prev_best_ = last_best_;
-  last_best_ = StampedPose{stamp, best};
   map_to_odom_ = odom ? best.compose(odom->inverse()) : best;
   return Outcome::kProcessed;
 }

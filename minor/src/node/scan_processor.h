@@ -55,8 +55,6 @@ class ScanProcessor {
   ParticleFilter filter_;
   Pose2D map_to_odom_;
   std::optional<Pose2D> last_update_odom_;
-  // The best pose at the last two processed scans, for deskewing without odometry.
-  std::optional<StampedPose> last_best_, prev_best_;
   double last_stamp_ = -1.0;
   bool using_odom_ = false;
   std::string message_;

@@ -41,6 +41,8 @@ void visitParams(NodeParams& p, F&& f) {
   f("odom_frame", p.odom_frame, "", "odometry frame; map->odom is published");
   f("base_frame", p.base_frame, "", "robot base frame (REP 105)");
   f("use_odom", s.use_odom, "", "use odom->base tf as the motion prior; false maps on scans alone");
+  f("predict_motion", s.predict_motion, "",
+    "without odometry, start each search at constant velocity rather than standing still");
   f("particles", s.particles, "", "number of particles, each with its own map");
   f("resolution", s.resolution, "m/cell", "map resolution");
   f("seed", p.seed, "", "random seed; same input and seed give identical maps");

@@ -76,3 +76,20 @@ TEST(MapUpdate, ObstacleSeenFromBehindTheWallIsNotErased) {
   EXPECT_LE(g.value(wall, 0), before + 200);
   EXPECT_LT(g.value(wall, 0), 8000);
 }
+
+TEST(MapUpdate, BeamsOutsideTheMappableAreaAreLeftOut) {
+  OccupancyGrid g(0.05);
+  ScanPoints p;
+  p.hits.push_back({1.0, 0.0});
+  p.hits.push_back({1e7, 0.0});
+  p.hits.push_back({std::nan(""), 0.0});
+  updateMap(p, Pose2D(0.025, 0.025, 0.0), MapUpdateOptions(), &g);
+  EXPECT_TRUE(g.observed(g.cellIndex(1.025), 0));
+  int x0, y0, x1, y1;
+  ASSERT_TRUE(g.bounds(&x0, &y0, &x1, &y1));
+  EXPECT_LT(x1 - x0, 1000);
+  // A pose that is not a number maps nothing at all.
+  OccupancyGrid h(0.05);
+  updateMap(p, Pose2D(std::nan(""), 0.0, 0.0), MapUpdateOptions(), &h);
+  EXPECT_EQ(h.tileCount(), 0u);
+}
