@@ -19,7 +19,8 @@ import rostest
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "src"))
 from minor import map_io  # noqa: E402
-from minor.evaluate import map_quality  # noqa: E402
+from minor.evaluate import align_se2, map_quality  # noqa: E402
+from minor.trajectory import associate, load_csv  # noqa: E402
 
 
 def find_offline():
@@ -80,7 +81,15 @@ class EndToEnd(unittest.TestCase):
             self.assertEqual(res.returncode, 0, res.stderr)
             live = map_io.load_map(os.path.join(self.out_dir, "map.yaml"))
             again = map_io.load_map(os.path.join(replay, "map.yaml"))
-            agree = map_quality(again, live)
+            # The replay's map frame starts at the bag's first scan, which the
+            # recorder may have caught later than the live node: compare the maps
+            # in the frame that best aligns the two trajectories.
+            live_traj = load_csv(os.path.join(self.out_dir, "trajectory.csv"))
+            replay_traj = load_csv(os.path.join(replay, "trajectory.csv"))
+            t, rep, liv = associate(replay_traj, live_traj)
+            self.assertGreater(len(t), 100, "the replay and the live run share too few stamps")
+            transform = align_se2(rep[:, :2], liv[:, :2])
+            agree = map_quality(again, live, transform)
             rospy.loginfo("replay vs live map: F1 %.3f", agree["f1"])
             self.assertGreaterEqual(agree["f1"], float(rospy.get_param("~min_replay_f1", 0.8)))
 
