@@ -27,8 +27,8 @@ odom_alpha1: 0.1
 odom_alpha2: 0.05
 odom_alpha3: 0.1
 odom_alpha4: 0.02
-minimum_travel_distance: 0
-minimum_travel_heading: 0
+minimum_travel_distance: 0.2
+minimum_travel_heading: 0.2
 occupied_threshold: 0.25
 occupied_peak_fraction: 0.4
 occupied_peak_radius: 2

@@ -60,7 +60,8 @@ class EndToEnd(unittest.TestCase):
         f1 = scores["map"]["f1"]
         rospy.loginfo("e2e %s: ATE %.3f m (unaligned %.3f m), F1 %.3f", self.out_dir, ate,
                       scores["ate_unaligned"]["rmse_m"], f1)
-        self.assertGreater(scores["association"]["n_matched"], 100, "too few poses scored")
+        # Poses of the scans that updated the filter (0.2 m / 0.2 rad apart by default).
+        self.assertGreater(scores["association"]["n_matched"], 30, "too few poses scored")
         self.assertLessEqual(ate, float(rospy.get_param("~max_ate", 0.05)))
         self.assertGreaterEqual(f1, float(rospy.get_param("~min_f1", 0.90)))
         bag = rospy.get_param("~replay_bag", "")

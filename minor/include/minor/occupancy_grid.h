@@ -26,16 +26,20 @@ constexpr int kCoarseBits = 2;
 constexpr int kCoarseFactor = 1 << kCoarseBits;
 constexpr int kCoarseTileSize = kTileSize >> kCoarseBits;  // coarse cells per tile side
 constexpr int kCoarseTileMask = kCoarseTileSize - 1;
+constexpr int kCoarseTileCells = kCoarseTileSize * kCoarseTileSize;
 
 struct Tile {
   uint16_t cells[kTileCells];
   uint16_t coarse[kCoarseTileSize * kCoarseTileSize];
-  uint64_t observed[kTileCells / 64];  // one bit per cell: ever written?
-  bool coarse_stale = false;           // cells written since `coarse` was computed
+  uint64_t observed[kTileCells / 64];                 // one bit per cell: ever written?
+  uint64_t coarse_stale[kCoarseTileCells / 64] = {};  // coarse cells written since computed
 
   Tile();
   /// Recomputes `coarse` from `cells`.
-  void refreshCoarse();
+  void refreshCoarse();  // recomputes the stale coarse cells only
+  bool coarseStale() const {
+    return (coarse_stale[0] | coarse_stale[1] | coarse_stale[2] | coarse_stale[3]) != 0;
+  }
 };
 
 /// Integer cell coordinates are global: cell (i, j) covers

@@ -102,8 +102,10 @@ void chunk(std::ofstream& f, const char* type, const std::vector<uint8_t>& data)
   f.write(reinterpret_cast<const char*>(buf.data()), static_cast<std::streamsize>(buf.size()));
 }
 
-bool writeRgbPng(const std::string& path, int w, int h, const std::vector<uint8_t>& rgb,
-                 std::string* error) {
+// Streams a PNG whose rows come from `row(y, out)`: with stored deflate blocks
+// every length is known in advance, so nothing but one row is ever held.
+template <typename Row>
+bool writeRgbPng(const std::string& path, int w, int h, Row&& row, std::string* error) {
   std::ofstream f(path, std::ios::binary);
   if (!f)
     return fail(error, "cannot open " + path + " for writing");
@@ -114,35 +116,58 @@ bool writeRgbPng(const std::string& path, int w, int h, const std::vector<uint8_
   put32(&ihdr, static_cast<uint32_t>(h));
   ihdr.insert(ihdr.end(), {8, 2, 0, 0, 0});  // 8-bit RGB
   chunk(f, "IHDR", ihdr);
-  std::vector<uint8_t> raw;
-  raw.reserve(static_cast<size_t>(h) * (3 * w + 1));
-  for (int y = 0; y < h; ++y) {
-    raw.push_back(0);  // filter: none
-    raw.insert(raw.end(), rgb.begin() + static_cast<long>(y) * 3 * w,
-               rgb.begin() + static_cast<long>(y + 1) * 3 * w);
-  }
-  std::vector<uint8_t> z = {0x78, 0x01};
+
+  const uint64_t raw_len = static_cast<uint64_t>(h) * (3 * static_cast<uint64_t>(w) + 1);
+  const uint64_t blocks = std::max<uint64_t>(1, (raw_len + 65534) / 65535);
+  const uint64_t z_len = 2 + raw_len + 5 * blocks + 4;
+  if (z_len > 0x7FFFFFFFULL)
+    return fail(error, path + ": map too large for one PNG chunk");
+  std::vector<uint8_t> head;
+  put32(&head, static_cast<uint32_t>(z_len));
+  head.insert(head.end(), {'I', 'D', 'A', 'T'});
+  f.write(reinterpret_cast<const char*>(head.data()), 8);
+  uint32_t crc = crc32(head.data() + 4, 4);
   uint32_t a = 1, b = 0;
-  for (uint8_t c : raw) {
-    a = (a + c) % 65521;
-    b = (b + a) % 65521;
+  auto emit = [&](const uint8_t* d, size_t n, bool data) {
+    f.write(reinterpret_cast<const char*>(d), static_cast<std::streamsize>(n));
+    crc = crc32(d, n, crc);
+    if (data)
+      for (size_t i = 0; i < n; ++i) {
+        a = (a + d[i]) % 65521;
+        b = (b + a) % 65521;
+      }
+  };
+  const uint8_t zhead[2] = {0x78, 0x01};
+  emit(zhead, 2, false);
+  std::vector<uint8_t> line(3 * static_cast<size_t>(w) + 1);
+  uint64_t written = 0, block_left = 0;
+  for (int y = 0; y < h; ++y) {
+    line[0] = 0;  // filter: none
+    row(y, line.data() + 1);
+    size_t pos = 0;
+    while (pos < line.size()) {
+      if (block_left == 0) {
+        const uint64_t len = std::min<uint64_t>(65535, raw_len - written);
+        const uint8_t bh[5] = {static_cast<uint8_t>(written + len >= raw_len ? 1 : 0),
+                               static_cast<uint8_t>(len & 0xFF), static_cast<uint8_t>(len >> 8),
+                               static_cast<uint8_t>(~len & 0xFF),
+                               static_cast<uint8_t>((~len >> 8) & 0xFF)};
+        emit(bh, 5, false);
+        block_left = len;
+      }
+      const size_t n = static_cast<size_t>(std::min<uint64_t>(block_left, line.size() - pos));
+      emit(line.data() + pos, n, true);
+      pos += n;
+      block_left -= n;
+      written += n;
+    }
   }
-  for (size_t pos = 0; pos < raw.size() || pos == 0;) {
-    const size_t len = std::min<size_t>(65535, raw.size() - pos);
-    const bool last = pos + len >= raw.size();
-    z.push_back(last ? 1 : 0);
-    z.push_back(static_cast<uint8_t>(len & 0xFF));
-    z.push_back(static_cast<uint8_t>(len >> 8));
-    z.push_back(static_cast<uint8_t>(~len & 0xFF));
-    z.push_back(static_cast<uint8_t>((~len >> 8) & 0xFF));
-    z.insert(z.end(), raw.begin() + static_cast<long>(pos),
-             raw.begin() + static_cast<long>(pos + len));
-    pos += len;
-    if (last)
-      break;
-  }
-  put32(&z, (b << 16) | a);
-  chunk(f, "IDAT", z);
+  std::vector<uint8_t> tail;
+  put32(&tail, (b << 16) | a);
+  emit(tail.data(), 4, false);
+  std::vector<uint8_t> crc_bytes;
+  put32(&crc_bytes, crc);
+  f.write(reinterpret_cast<const char*>(crc_bytes.data()), 4);
   chunk(f, "IEND", {});
   return f.good() ? true : fail(error, "write error on " + path);
 }
@@ -182,25 +207,30 @@ bool saveMapServerFiles(const DenseMap& map, const std::string& base, const Save
 bool savePng(const DenseMap& map, const std::string& path,
              const std::vector<std::pair<double, double>>& trajectory, std::string* error) {
   const int w = map.width, h = map.height;
-  std::vector<uint8_t> rgb(static_cast<size_t>(w) * h * 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const int v = map.occupancy[static_cast<size_t>(y) * w + x];
-      const uint8_t g = v < 0 ? 205 : static_cast<uint8_t>(255 - (v * 255) / 100);
-      uint8_t* px = &rgb[(static_cast<size_t>(h - 1 - y) * w + x) * 3];
-      px[0] = px[1] = px[2] = g;
-    }
+  // Trajectory cells by image row, so rows can be drawn one at a time.
+  std::vector<std::vector<int>> marks(static_cast<size_t>(h));
   for (const auto& p : trajectory) {
     const int x = static_cast<int>(std::floor((p.first - map.origin_x) / map.resolution));
     const int y = static_cast<int>(std::floor((p.second - map.origin_y) / map.resolution));
-    if (x < 0 || y < 0 || x >= w || y >= h)
-      continue;
-    uint8_t* px = &rgb[(static_cast<size_t>(h - 1 - y) * w + x) * 3];
-    px[0] = 220;
-    px[1] = 20;
-    px[2] = 20;
+    if (x >= 0 && y >= 0 && x < w && y < h)
+      marks[static_cast<size_t>(h - 1 - y)].push_back(x);
   }
-  return writeRgbPng(path, w, h, rgb, error);
+  return writeRgbPng(
+      path, w, h,
+      [&](int row, uint8_t* px) {
+        const int y = h - 1 - row;  // top row = highest y
+        for (int x = 0; x < w; ++x) {
+          const int v = map.occupancy[static_cast<size_t>(y) * w + x];
+          const uint8_t g = v < 0 ? 205 : static_cast<uint8_t>(255 - (v * 255) / 100);
+          px[3 * x] = px[3 * x + 1] = px[3 * x + 2] = g;
+        }
+        for (int x : marks[static_cast<size_t>(row)]) {
+          px[3 * x] = 220;
+          px[3 * x + 1] = 20;
+          px[3 * x + 2] = 20;
+        }
+      },
+      error);
 }
 
 // MINORGRID1 layout (little-endian): 10-byte magic "MINORGRID1", int32 width,

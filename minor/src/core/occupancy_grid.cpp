@@ -12,14 +12,20 @@ Tile::Tile() {
 }
 
 void Tile::refreshCoarse() {
-  std::fill(std::begin(coarse), std::end(coarse), kCellFree);
-  for (int y = 0; y < kTileSize; ++y) {
-    uint16_t* q = &coarse[(y >> kCoarseBits) * kCoarseTileSize];
-    const uint16_t* c = &cells[y * kTileSize];
-    for (int x = 0; x < kTileSize; ++x)
-      q[x >> kCoarseBits] = std::min(q[x >> kCoarseBits], c[x]);
+  for (int w = 0; w < kCoarseTileCells / 64; ++w) {
+    for (uint64_t bits = coarse_stale[w]; bits; bits &= bits - 1) {
+      const int q = w * 64 + __builtin_ctzll(bits);
+      const int qx = q & kCoarseTileMask, qy = q >> (kTileBits - kCoarseBits);
+      uint16_t m = kCellFree;
+      for (int y = 0; y < kCoarseFactor; ++y) {
+        const uint16_t* c = &cells[((qy << kCoarseBits) + y) * kTileSize + (qx << kCoarseBits)];
+        for (int x = 0; x < kCoarseFactor; ++x)
+          m = std::min(m, c[x]);
+      }
+      coarse[q] = m;
+    }
+    coarse_stale[w] = 0;
   }
-  coarse_stale = false;
 }
 
 OccupancyGrid::OccupancyGrid(double resolution)
@@ -79,8 +85,10 @@ uint16_t* OccupancyGrid::mutableCell(int cx, int cy) {
     // writes (its last reads) before ours.
     std::atomic_thread_fence(std::memory_order_acquire);
   }
-  slot->coarse_stale = true;
   const int o = cellOffset(cx, cy);
+  const int q = (((cy & kTileMask) >> kCoarseBits) << (kTileBits - kCoarseBits)) |
+                ((cx & kTileMask) >> kCoarseBits);
+  slot->coarse_stale[q >> 6] |= uint64_t{1} << (q & 63);
   slot->observed[o >> 6] |= uint64_t{1} << (o & 63);
   return &slot->cells[o];
 }
@@ -93,7 +101,7 @@ void OccupancyGrid::refreshCoarse(int min_cx, int min_cy, int max_cx, int max_cy
   for (int ty = ty_lo; ty <= ty_hi; ++ty)
     for (int tx = tx_lo; tx <= tx_hi; ++tx) {
       auto& t = tiles_[static_cast<size_t>(ty - ty0_) * ntx_ + (tx - tx0_)];
-      if (!t || !t->coarse_stale)
+      if (!t || !t->coarseStale())
         continue;
       // Only a copy made between a write and its refresh can share a stale tile.
       if (t.use_count() > 1)

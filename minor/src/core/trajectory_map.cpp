@@ -72,7 +72,12 @@ DenseMap renderMap(const std::vector<PosedScan>& scans, double resolution,
   m.origin_x = x0 * resolution;
   m.origin_y = y0 * resolution;
   const size_t n = static_cast<size_t>(m.width) * m.height;
-  std::vector<uint32_t> hits(n, 0), visits(n, 0);
+  // 16-bit counts (saturating) keep a large map's working set small.
+  std::vector<uint16_t> hits(n, 0), visits(n, 0);
+  auto bump = [](uint16_t& c) {
+    if (c != 0xFFFF)
+      ++c;
+  };
   auto at = [&](int cx, int cy) { return static_cast<size_t>(cy - y0) * m.width + (cx - x0); };
 
   for (const PosedScan& s : scans) {
@@ -96,14 +101,13 @@ DenseMap renderMap(const std::vector<PosedScan>& scans, double resolution,
     for (size_t i = 0; i + 1 < f.size(); i += 2) {
       const Point2D e = s.pose.transform({f[i], f[i + 1]});
       traceLine(ox, oy, cellOf(e.x, inv), cellOf(e.y, inv), [&](int x, int y, int, int) {
-        ++visits[at(x, y)];
+        bump(visits[at(x, y)]);
         return true;
       });
     }
   }
 
   m.occupancy.assign(n, -1);
-  m.raw.assign(n, kCellUnknown);
   m.observed.assign(n, 0);
   const int r = std::max(0, options.peak_radius);
   for (int y = 0; y < m.height; ++y)
@@ -113,10 +117,9 @@ DenseMap renderMap(const std::vector<PosedScan>& scans, double resolution,
         continue;
       const double p = static_cast<double>(hits[i]) / visits[i];
       m.observed[i] = 1;
-      m.raw[i] = static_cast<uint16_t>(std::lround((1.0 - p) * kCellFree));
       bool occupied = p >= options.occupied_threshold;
       if (occupied && options.peak_fraction > 0.0) {
-        uint32_t peak = 0;
+        uint16_t peak = 0;
         for (int dy = -r; dy <= r; ++dy)
           for (int dx = -r; dx <= r; ++dx) {
             const int nx = x + dx, ny = y + dy;

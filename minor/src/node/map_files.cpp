@@ -18,8 +18,9 @@ std::string expandHome(const std::string& path) {
 
 }  // namespace
 
-bool saveMapFiles(const DenseMap& map, const DenseMap& grid, const std::string& base_in,
-                  const std::vector<std::pair<double, double>>& trajectory, std::string* message) {
+bool saveRenderedMap(const DenseMap& map, const std::string& base_in,
+                     const std::vector<std::pair<double, double>>& trajectory,
+                     std::string* message) {
   const std::string base = expandHome(base_in);
   std::error_code ec;
   const std::filesystem::path parent = std::filesystem::path(base).parent_path();
@@ -27,14 +28,27 @@ bool saveMapFiles(const DenseMap& map, const DenseMap& grid, const std::string& 
     std::filesystem::create_directories(parent, ec);
   std::string err;
   if (!saveMapServerFiles(map, base, SaveThresholds(), &err) ||
-      !savePng(map, base + ".png", trajectory, &err) ||
-      !saveRawGrid(grid, base + ".minorgrid", &err)) {
+      !savePng(map, base + ".png", trajectory, &err)) {
     *message = err;
     return false;
   }
   *message = "map saved to " + base + ".{pgm,yaml,png,minorgrid} (" + std::to_string(map.width) +
              "x" + std::to_string(map.height) + " cells)";
   return true;
+}
+
+bool saveGridCopy(const DenseMap& grid, const std::string& base_in, std::string* message) {
+  std::string err;
+  if (!saveRawGrid(grid, expandHome(base_in) + ".minorgrid", &err)) {
+    *message = err;
+    return false;
+  }
+  return true;
+}
+
+bool saveMapFiles(const DenseMap& map, const DenseMap& grid, const std::string& base,
+                  const std::vector<std::pair<double, double>>& trajectory, std::string* message) {
+  return saveRenderedMap(map, base, trajectory, message) && saveGridCopy(grid, base, message);
 }
 
 }  // namespace minor

@@ -16,4 +16,11 @@ namespace minor {
 bool saveMapFiles(const DenseMap& map, const DenseMap& grid, const std::string& base,
                   const std::vector<std::pair<double, double>>& trajectory, std::string* message);
 
+/// The two halves of saveMapFiles, for callers that free one map before making the
+/// other: base.pgm + base.yaml + base.png, and base.minorgrid.
+bool saveRenderedMap(const DenseMap& map, const std::string& base,
+                     const std::vector<std::pair<double, double>>& trajectory,
+                     std::string* message);
+bool saveGridCopy(const DenseMap& grid, const std::string& base, std::string* message);
+
 }  // namespace minor

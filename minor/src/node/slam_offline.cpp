@@ -305,9 +305,13 @@ int main(int argc, char** argv) {
   for (const auto& p : traj)
     xy.emplace_back(p.pose.x, p.pose.y);
   std::string message;
-  const minor::RenderOptions render = minor::renderOptions(params);
-  if (!minor::saveMapFiles(minor::renderMap(pf.bestScans(), params.slam.resolution, render),
-                           minor::exportGrid(pf.best().map), out_dir + "/map", xy, &message)) {
+  // One dense map at a time: the rendered one, written and freed, then the grid.
+  const bool saved =
+      minor::saveRenderedMap(
+          minor::renderMap(pf.bestScans(), params.slam.resolution, minor::renderOptions(params)),
+          out_dir + "/map", xy, &message) &&
+      minor::saveGridCopy(minor::exportGrid(pf.best().map), out_dir + "/map", &message);
+  if (!saved) {
     std::cerr << "slam_offline: " << message << "\n";
     return 4;
   }

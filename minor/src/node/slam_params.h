@@ -17,8 +17,8 @@ struct NodeParams {
   std::string map_frame = "map";
   std::string odom_frame = "odom";
   std::string base_frame = "base_footprint";
-  double minimum_travel_distance = 0.0;    // m
-  double minimum_travel_heading = 0.0;     // rad
+  double minimum_travel_distance = 0.2;    // m
+  double minimum_travel_heading = 0.2;     // rad
   double map_update_interval = 2.0;        // s
   double transform_publish_period = 0.05;  // s
   double transform_tolerance = 0.1;        // s

@@ -99,7 +99,9 @@ def test_same_bag_twice_gives_identical_output(bags, tmp_path):
     out = str(outs[0])
     summary = read_summary(out)
     assert int(summary["scans"]) == bags["scans"]
-    assert int(summary["scans_processed"]) == bags["scans"]
+    # The default travel gate (0.2 m / 0.2 rad) updates the filter on some scans
+    # only, yet the trajectory has a pose for every scan.
+    assert 10 <= int(summary["scans_processed"]) < bags["scans"]
     assert len(trajectory_rows(out)) == bags["scans"]
     assert os.path.getsize(os.path.join(out, "trajectory.tum")) > 0
     assert os.path.getsize(os.path.join(out, "map.png")) > 0
@@ -109,6 +111,15 @@ def test_same_bag_twice_gives_identical_output(bags, tmp_path):
     assert 120 <= grid.shape[1] <= 180 and 90 <= grid.shape[0] <= 140, grid.shape
     assert np.count_nonzero(grid.occupancy == 100) > 200
     assert np.count_nonzero(grid.occupancy == 0) > 3000
+
+
+@needs_binary
+def test_no_travel_gate_processes_every_scan(bags, tmp_path):
+    out = tmp_path / "all"
+    res = run("--bag", bags["good"], "--out", out, "_minimum_travel_distance:=0",
+              "_minimum_travel_heading:=0")
+    assert res.returncode == 0, res.stderr
+    assert int(read_summary(str(out))["scans_processed"]) == bags["scans"]
 
 
 @needs_binary
