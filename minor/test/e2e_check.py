@@ -87,8 +87,9 @@ class EndToEnd(unittest.TestCase):
             # in the frame that best aligns the two trajectories.
             live_traj = load_csv(os.path.join(self.out_dir, "trajectory.csv"))
             replay_traj = load_csv(os.path.join(replay, "trajectory.csv"))
-            t, rep, liv = associate(replay_traj, live_traj)
-            self.assertGreater(len(t), 100, "the replay and the live run share too few stamps")
+            # The live poses are those of gated scans, about a second apart.
+            t, rep, liv = associate(replay_traj, live_traj, max_gap=3.0)
+            self.assertGreater(len(t), 30, "the replay and the live run share too few stamps")
             transform = align_se2(rep[:, :2], liv[:, :2])
             agree = map_quality(again, live, transform)
             rospy.loginfo("replay vs live map: F1 %.3f", agree["f1"])
