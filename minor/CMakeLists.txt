@@ -91,6 +91,7 @@ catkin_install_python(PROGRAMS
   scripts/benchmark_radish
   scripts/demo_recorder
   scripts/benchmark_sim
+  scripts/benchmark_worlds
   scripts/evaluate
   scripts/make_world_maps
   scripts/sim_node

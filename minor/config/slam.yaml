@@ -23,10 +23,12 @@ no_return_clear_range: 2
 match_point_spacing: 0.05
 resample_threshold: 0.5
 likelihood_temperature: 10
-odom_alpha1: 0.1
-odom_alpha2: 0.05
-odom_alpha3: 0.1
-odom_alpha4: 0.02
+prior_min_xy: 0.1
+prior_min_theta: 0.1
+odom_alpha1: 0.01
+odom_alpha2: 0.005
+odom_alpha3: 0.0025
+odom_alpha4: 0.0005
 minimum_travel_distance: 0.2
 minimum_travel_heading: 0.2
 occupied_threshold: 0.25

@@ -118,6 +118,21 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
     iterations[i] = m.iterations;
     if (m.fit.valid())
       p.log_weight -= m.fit.points * m.fit.normalized() / options_.likelihood_temperature;
+    // The climb may wander into another basin of a symmetric place (a square room
+    // turned by 90 degrees fits as well); the motion prior keeps such a particle
+    // from winning: log w -= |match - prediction|^2 / (2 sigma^2).
+    if (delta) {
+      const Pose2D predicted = before.compose(*delta);
+      const Pose2D d = predicted.between(m.pose);
+      const double t = std::hypot(delta->x, delta->y), r = std::abs(delta->theta);
+      const MotionNoise& a = options_.motion;
+      const double st = std::max(options_.prior_min_xy, 3.0 * std::sqrt(a.trans_from_trans * t * t +
+                                                                        a.trans_from_rot * r * r));
+      const double sr =
+          std::max(options_.prior_min_theta,
+                   3.0 * std::sqrt(a.rot_from_rot * r * r + a.rot_from_trans * t * t));
+      p.log_weight -= 0.5 * ((d.x * d.x + d.y * d.y) / (st * st) + d.theta * d.theta / (sr * sr));
+    }
   });
   for (int it : iterations)
     result.iterations += it;

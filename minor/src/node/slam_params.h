@@ -65,9 +65,13 @@ void visitParams(NodeParams& p, F&& f) {
   f("resample_threshold", s.resample_threshold, "", "resample when N_eff < this x particles");
   f("likelihood_temperature", s.likelihood_temperature, "",
     "softens the sensor model into weights: log w -= n * fit / T");
-  f("odom_alpha1", s.motion.rot_from_rot, "", "rotation noise from rotation (variance factor)");
+  f("prior_min_xy", s.prior_min_xy, "m",
+    "weight prior: a match this far from the odometry prediction costs 1/2 (at least)");
+  f("prior_min_theta", s.prior_min_theta, "rad", "the same for the heading");
+  f("odom_alpha1", s.motion.rot_from_rot, "(rad/rad)^2",
+    "rotation noise from rotation (variance factor)");
   f("odom_alpha2", s.motion.rot_from_trans, "rad^2/m^2", "rotation noise from translation");
-  f("odom_alpha3", s.motion.trans_from_trans, "", "translation noise from translation");
+  f("odom_alpha3", s.motion.trans_from_trans, "(m/m)^2", "translation noise from translation");
   f("odom_alpha4", s.motion.trans_from_rot, "m^2/rad^2", "translation noise from rotation");
   f("minimum_travel_distance", p.minimum_travel_distance, "m",
     "odometry travel between filter updates (0: every scan)");
