@@ -8,13 +8,14 @@ namespace minor {
 
 /// Variance factors in amcl's odom_model_diff form: e.g. the translation noise has
 /// standard deviation sqrt(trans_from_trans * d^2 + trans_from_rot * r^2). The
-/// defaults give about 5 % of the distance and 10 % of the rotation, a wheeled
-/// robot's odometry over one travel gate (amcl's own defaults are far wider).
+/// defaults are wide (about 30 % of a step): the spread is what lets particles
+/// find the map that stays consistent; on FR079 narrow noise (5 %) raised the
+/// relation error from 0.045 m to 6 m.
 struct MotionNoise {
-  double rot_from_rot = 0.01;        // alpha1: (rad/rad)^2
-  double rot_from_trans = 0.005;     // alpha2: rad^2/m^2
-  double trans_from_trans = 0.0025;  // alpha3: (m/m)^2
-  double trans_from_rot = 0.0005;    // alpha4: m^2/rad^2
+  double rot_from_rot = 0.1;      // alpha1: (rad/rad)^2
+  double rot_from_trans = 0.05;   // alpha2: rad^2/m^2
+  double trans_from_trans = 0.1;  // alpha3: (m/m)^2
+  double trans_from_rot = 0.02;   // alpha4: m^2/rad^2
 };
 
 /// Applies an odometry increment `delta` (the new odom pose in the old one's frame)
