@@ -25,10 +25,10 @@ resample_threshold: 0.5
 likelihood_temperature: 10
 prior_min_xy: 0.1
 prior_min_theta: 0.1
-odom_alpha1: 0.01
-odom_alpha2: 0.005
-odom_alpha3: 0.0025
-odom_alpha4: 0.0005
+odom_alpha1: 0.1
+odom_alpha2: 0.05
+odom_alpha3: 0.1
+odom_alpha4: 0.02
 minimum_travel_distance: 0.2
 minimum_travel_heading: 0.2
 occupied_threshold: 0.25

@@ -49,10 +49,13 @@ ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan
   const double stamp = scan.header.stamp.toSec();
   if (last_stamp_ >= 0.0 && stamp < last_stamp_) {
     if (stamp < last_stamp_ - 1.0) {
-      message_ = "time went backwards by " + std::to_string(last_stamp_ - stamp) +
-                 " s (bag restarted?); resetting the map";
+      // Start over, and with this very scan: it is the first of the new run.
+      const std::string jump = "time went backwards by " + std::to_string(last_stamp_ - stamp) +
+                               " s (bag restarted?); the map was reset";
       reset();
-      return Outcome::kTimeJump;
+      const Outcome after = process(scan, tf);
+      message_ = after == Outcome::kProcessed ? jump : jump + "; then " + message_;
+      return after == Outcome::kProcessed ? Outcome::kTimeJump : after;
     }
     message_ = "scan older than the last processed one; dropped";
     return Outcome::kOutOfOrder;

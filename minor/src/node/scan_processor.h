@@ -20,7 +20,7 @@ class ScanProcessor {
     kSkipped,      // too little travel since the last update
     kRejected,     // malformed scan; see message()
     kNoTransform,  // base->laser (or odom->base) unknown at the stamp
-    kTimeJump,     // the clock went backwards; the filter was reset
+    kTimeJump,     // the clock went backwards: the filter was reset, then given this scan
     kOutOfOrder,   // older than the last processed scan, dropped
   };
 

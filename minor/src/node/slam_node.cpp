@@ -161,6 +161,7 @@ void SlamNode::handleScan(const sensor_msgs::LaserScan& scan) {
     case ScanProcessor::Outcome::kTimeJump:
       ROS_WARN("minor: %s", processor_.message().c_str());
       map_changed_ = true;
+      publishCloud(scan.header.stamp);
       break;
     case ScanProcessor::Outcome::kRejected:
       ++scans_rejected_;

@@ -196,7 +196,10 @@ int main(int argc, char** argv) {
       first_stamp = t;
     last_stamp = t;
     const auto outcome = processor->process(scan, tf);
-    ScanRecord rec{t, outcome == minor::ScanProcessor::Outcome::kProcessed, std::nullopt};
+    ScanRecord rec{t,
+                   outcome == minor::ScanProcessor::Outcome::kProcessed ||
+                       outcome == minor::ScanProcessor::Outcome::kTimeJump,
+                   std::nullopt};
     if (params.slam.use_odom) {
       try {
         rec.odom = minor::poseFromTransform(
@@ -221,6 +224,7 @@ int main(int argc, char** argv) {
       case minor::ScanProcessor::Outcome::kTimeJump:
         std::cerr << "slam_offline: " << processor->message() << "\n";
         records.clear();
+        n_processed = 1;
         break;
       default:
         break;

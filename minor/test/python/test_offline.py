@@ -158,3 +158,16 @@ def test_breezy_exp2(tmp_path):
     assert grid.shape[0] > 100 and grid.shape[1] > 100, grid.shape
     assert np.count_nonzero(grid.occupancy == 100) > 1000
     assert np.count_nonzero(grid.occupancy == 0) > 10000
+
+
+@needs_binary
+def test_clock_jump_back_resets_instead_of_corrupting(bags, tmp_path):
+    # The same bag twice is a clock jumping back by its whole length (as a bag
+    # replayed with -l): the filter must start over, so the map equals one pass.
+    once, twice = tmp_path / "once", tmp_path / "twice"
+    assert run("--bag", bags["good"], "--out", once).returncode == 0
+    res = run("--bag", bags["good"], "--bag", bags["good"], "--out", twice)
+    assert res.returncode == 0, res.stderr
+    assert "time went backwards" in res.stderr
+    assert (once / "map.pgm").read_bytes() == (twice / "map.pgm").read_bytes()
+    assert len(trajectory_rows(str(twice))) == bags["scans"]
