@@ -12,7 +12,6 @@ that the comparison itself catches a real mismatch, on edited temporary copies.
 import math
 import os
 import re
-import shutil
 import subprocess
 
 import pytest
@@ -27,29 +26,7 @@ ROW = re.compile(r"^\s*\|\s*`~([A-Za-z0-9_]+)`\s*\|\s*([A-Za-z0-9_]+)\s*\|\s*`([
 TYPES = {"bool": (bool,), "int": (int,), "double": (int, float), "string": (str,)}
 
 
-def find_slam_offline():
-    env = os.environ.get("MINOR_SLAM_OFFLINE")
-    if env:
-        return env if os.access(env, os.X_OK) else None
-    built = os.path.join(REPO, "build", "ws", "devel", "lib", "minor", "slam_offline")
-    if os.access(built, os.X_OK):
-        return built
-    if shutil.which("catkin_find"):
-        try:
-            out = subprocess.run(["catkin_find", "minor", "slam_offline"], stdout=subprocess.PIPE,
-                                 stderr=subprocess.DEVNULL, universal_newlines=True, timeout=30)
-            for line in out.stdout.split():
-                if os.access(line, os.X_OK):
-                    return line
-        except (OSError, subprocess.SubprocessError):
-            pass
-    return None
-
-
-SLAM_OFFLINE = find_slam_offline()
-needs_binary = pytest.mark.skipif(
-    SLAM_OFFLINE is None,
-    reason="slam_offline is not built (run tools/setup.sh, or set MINOR_SLAM_OFFLINE)")
+from offline_tool import SLAM_OFFLINE, needs_binary  # noqa: E402
 
 
 def _value(text):
