@@ -15,7 +15,7 @@ from minor.map_io import MapData, write_map
 from minor.trajectory import (Trajectory, save_csv, se2_compose, se2_inverse,
                               se2_relative, wrap_angle)
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+HERE = os.path.dirname(os.path.realpath(__file__))  # through the workspace link too
 REPO = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
 DATA = os.path.join(REPO, "..", "shared", "data")
 
