@@ -25,15 +25,6 @@ struct ScanFit {
   }
 };
 
-/// The mean cell value (0 occupied .. 1 free) at the end points that fall on cells
-/// the map has observed, and how many did.
-struct KnownFit {
-  double mean = 1.0;
-  int points = 0;
-};
-KnownFit knownFit(const OccupancyGrid& grid, const std::vector<Point2D>& points,
-                  const Pose2D& pose);
-
 /// Scores points given in the base frame, placed at `pose` in the grid.
 ScanFit scoreScan(const OccupancyGrid& grid, const std::vector<Point2D>& points,
                   const Pose2D& pose);

@@ -86,22 +86,4 @@ ScanFit scoreScanCoarse(const OccupancyGrid& grid, const std::vector<Point2D>& p
   return score<true>(grid, points, pose, stride < 1 ? 1 : stride);
 }
 
-KnownFit knownFit(const OccupancyGrid& grid, const std::vector<Point2D>& points,
-                  const Pose2D& pose) {
-  KnownFit k;
-  double sum = 0.0;
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-  for (const Point2D& p : points) {
-    const int cx = grid.cellIndex(c * p.x - s * p.y + pose.x);
-    const int cy = grid.cellIndex(s * p.x + c * p.y + pose.y);
-    if (!grid.observed(cx, cy))
-      continue;
-    sum += grid.value(cx, cy);
-    ++k.points;
-  }
-  if (k.points > 0)
-    k.mean = sum / (k.points * static_cast<double>(kCellFree));
-  return k;
-}
-
 }  // namespace minor
