@@ -88,6 +88,8 @@ class ParticleFilter {
 
  private:
   void resample(std::vector<double>* weights, uint64_t scan_seed);
+  /// The odometry prior around `predicted` for a motion of `delta`.
+  MatchPrior motionPrior(const Pose2D& predicted, const Pose2D& delta) const;
 
   SlamOptions options_;
   std::unique_ptr<ThreadPool> pool_;

@@ -9,6 +9,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 /// Wraps an angle to [-pi, pi).
 inline double normalizeAngle(double a) {
+  if (a >= -kPi && a < kPi)
+    return a;  // the common case, without fmod's cost in the matcher's inner loop
   a = std::fmod(a + kPi, 2.0 * kPi);
   if (a < 0.0)
     a += 2.0 * kPi;

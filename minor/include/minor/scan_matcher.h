@@ -29,16 +29,37 @@ struct ScanMatcherOptions {
   bool split_mutations = true;
 };
 
+/// What the particle filter knows before looking at the scan: the odometry's
+/// prediction and its spread. With a prior the climb maximises the posterior,
+/// fit_weight * fit + prior, instead of the fit alone, so that a scan which
+/// fits about equally well anywhere (the robot turned to face unmapped space)
+/// stays where odometry puts it rather than wherever the noise is lowest.
+struct MatchPrior {
+  Pose2D mean;
+  double sigma_xy = 0.1;     // m
+  double sigma_theta = 0.1;  // rad
+  /// Negative log-likelihood per unit of normalised fit (points / temperature).
+  double fit_weight = 1.0;
+
+  /// -log prior of `pose`, up to a constant.
+  double cost(const Pose2D& pose) const;
+};
+
 struct MatchResult {
   Pose2D pose;
   ScanFit fit;
   int iterations = 0;  // mutations evaluated
   int improvements = 0;
+  /// fit_weight * normalised fit + prior cost at `pose` (with a prior), else
+  /// the normalised fit.
+  double cost = 0.0;
 };
 
 /// Climbs from `start`: each mutation is a Gaussian step around the best pose so
-/// far, kept only when it fits better (best = current, the report's intent).
+/// far, kept only when it fits better (best = current, the report's intent), or
+/// with a `prior`, when it lowers the posterior cost.
 MatchResult matchScan(const OccupancyGrid& grid, const std::vector<Point2D>& points,
-                      const Pose2D& start, const ScanMatcherOptions& options, Rng* rng);
+                      const Pose2D& start, const ScanMatcherOptions& options, Rng* rng,
+                      const MatchPrior* prior = nullptr);
 
 }  // namespace minor

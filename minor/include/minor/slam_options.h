@@ -18,11 +18,14 @@ struct SlamOptions {
   double resample_threshold = 0.5;
   /// Scales the sensor model into a log-likelihood: log w += -n * fit / T, where
   /// fit is the normalised mean end-point value and n the number of match points.
-  double likelihood_temperature = 10.0;
+  double likelihood_temperature = 7.0;
   /// With odometry, a particle whose match lands far from its odometry prediction
   /// loses weight as a Gaussian of three times the motion noise, at least this wide.
   double prior_min_xy = 0.1;     // m
   double prior_min_theta = 0.1;  // rad
+  /// With odometry, the hill climbing maximises the posterior (fit plus the
+  /// motion prior above) rather than the fit alone (the report's Algorithm 4).
+  bool match_prior = true;
   /// With odometry, motion noise is sampled from `motion`; without, every particle
   /// starts its search where it was.
   bool use_odom = true;

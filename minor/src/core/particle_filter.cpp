@@ -59,6 +59,18 @@ UpdateResult ParticleFilter::addScan(const LaserScan& scan, const LaserMount& mo
   return addPoints(points, stamp, odom);
 }
 
+MatchPrior ParticleFilter::motionPrior(const Pose2D& predicted, const Pose2D& delta) const {
+  const double t = std::hypot(delta.x, delta.y), r = std::abs(delta.theta);
+  const MotionNoise& a = options_.motion;
+  MatchPrior prior;
+  prior.mean = predicted;
+  prior.sigma_xy = std::max(options_.prior_min_xy,
+                            3.0 * std::sqrt(a.trans_from_trans * t * t + a.trans_from_rot * r * r));
+  prior.sigma_theta = std::max(options_.prior_min_theta,
+                               3.0 * std::sqrt(a.rot_from_rot * r * r + a.rot_from_trans * t * t));
+  return prior;
+}
+
 UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
                                        const std::optional<Pose2D>& odom_in) {
   UpdateResult result;
@@ -93,11 +105,13 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
   const double interval = stamp - last_stamp_;
   const bool predict = !odom && options_.predict_motion && last_interval_ > 1e-6 && interval > 0.0;
   const double scale = predict ? std::min(interval / last_interval_, 2.0) : 0.0;
-  std::vector<int> iterations(n, 0);
+  // Match every particle first and commit afterwards, so that a scan no particle
+  // can place leaves the filter untouched.
+  std::vector<MatchResult> matches(n);
+  std::vector<double> log_weights(n);
   pool_->parallelFor(n, [&](int i) {
-    Particle& p = particles_[i];
+    const Particle& p = particles_[i];
     Rng rng(mixSeed(scan_seed + static_cast<uint64_t>(i)));
-    const Pose2D before = p.pose;
     Pose2D start = p.pose;
     if (delta) {
       start = sampleMotion(p.pose, *delta, options_.motion, &rng);
@@ -111,36 +125,41 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
           p.pose, Pose2D(v.x * scale * k, v.y * scale * k, std::clamp(v.theta * scale, -0.8, 0.8)),
           options_.motion, &rng);
     }
-    const MatchResult m = matchScan(p.map, points.match, start, options_.matcher, &rng);
-    p.pose = m.pose;
-    p.last_motion = before.between(m.pose);
-    p.last_fit = m.fit;
-    iterations[i] = m.iterations;
-    if (m.fit.valid())
-      p.log_weight -= m.fit.points * m.fit.normalized() / options_.likelihood_temperature;
-    // The climb may wander into another basin of a symmetric place (a square room
-    // turned by 90 degrees fits as well); the motion prior keeps such a particle
-    // from winning: log w -= |match - prediction|^2 / (2 sigma^2).
+    // With odometry the climb maximises the posterior: the fit weighed as in the
+    // particle weight, times a Gaussian around the odometry prediction three
+    // times as wide as the motion noise. A scan that fits about as well anywhere
+    // stays where odometry puts it, and a climb cannot wander into another basin
+    // of a symmetric place (a square room turned by 90 degrees) for a hair's
+    // better fit.
+    std::optional<MatchPrior> prior;
     if (delta) {
-      const Pose2D predicted = before.compose(*delta);
-      const Pose2D d = predicted.between(m.pose);
-      const double t = std::hypot(delta->x, delta->y), r = std::abs(delta->theta);
-      const MotionNoise& a = options_.motion;
-      const double st = std::max(options_.prior_min_xy, 3.0 * std::sqrt(a.trans_from_trans * t * t +
-                                                                        a.trans_from_rot * r * r));
-      const double sr =
-          std::max(options_.prior_min_theta,
-                   3.0 * std::sqrt(a.rot_from_rot * r * r + a.rot_from_trans * t * t));
-      p.log_weight -= 0.5 * ((d.x * d.x + d.y * d.y) / (st * st) + d.theta * d.theta / (sr * sr));
+      prior = motionPrior(p.pose.compose(*delta), *delta);
+      prior->fit_weight =
+          static_cast<double>(points.match.size()) / options_.likelihood_temperature;
     }
+    const MatchResult m = matchScan(p.map, points.match, start, options_.matcher, &rng,
+                                    prior && options_.match_prior ? &*prior : nullptr);
+    // log w += -n * fit / T - |match - prediction|^2 / (2 sigma^2)
+    double lw = p.log_weight;
+    if (m.fit.valid())
+      lw -= m.fit.points * m.fit.normalized() / options_.likelihood_temperature;
+    if (prior)
+      lw -= prior->cost(m.pose);
+    matches[i] = m;
+    log_weights[i] = lw;
   });
-  for (int it : iterations)
-    result.iterations += it;
 
-  std::vector<double> lw(n);
-  for (int i = 0; i < n; ++i)
-    lw[i] = particles_[i].log_weight;
-  std::vector<double> w = normalizeLogWeights(lw);
+  for (const MatchResult& m : matches)
+    result.iterations += m.iterations;
+  for (int i = 0; i < n; ++i) {
+    Particle& p = particles_[i];
+    p.last_motion = p.pose.between(matches[i].pose);
+    p.pose = matches[i].pose;
+    p.last_fit = matches[i].fit;
+    p.log_weight = log_weights[i];
+  }
+
+  std::vector<double> w = normalizeLogWeights(log_weights);
   neff_ = effectiveSampleSize(w);
   result.neff = neff_;
   best_ = static_cast<int>(std::max_element(w.begin(), w.end()) - w.begin());

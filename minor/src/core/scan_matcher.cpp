@@ -1,15 +1,36 @@
 #include "minor/scan_matcher.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace minor {
 
+double MatchPrior::cost(const Pose2D& pose) const {
+  // The prior is isotropic in x and y, so the offset need not be rotated into
+  // the predicted pose's frame: no trigonometry in the climb's inner loop.
+  const double dx = pose.x - mean.x, dy = pose.y - mean.y;
+  const double dt = normalizeAngle(pose.theta - mean.theta);
+  return 0.5 *
+         ((dx * dx + dy * dy) / (sigma_xy * sigma_xy) + dt * dt / (sigma_theta * sigma_theta));
+}
+
 namespace {
+
+// What the climb minimises: the fit alone, or the posterior cost with a prior.
+struct Objective {
+  const MatchPrior* prior;
+  double operator()(const Pose2D& pose, const ScanFit& fit) const {
+    if (!fit.valid())
+      return std::numeric_limits<double>::infinity();
+    return prior ? prior->fit_weight * fit.normalized() + prior->cost(pose) : fit.normalized();
+  }
+};
 
 // The climb's state, carried from the coarse stage into the fine one.
 struct Climb {
   Pose2D pose;
   ScanFit fit;
+  double cost = 0.0;
   double sigma_xy, sigma_theta;
   int halvings = 0;
   int failures = 0;
@@ -21,8 +42,8 @@ struct Climb {
 // have been tried in all or the schedule reaches `last_halving` and then fails a
 // whole run (`stop` is true then: the search has converged).
 template <typename Score>
-bool climb(const Score& score, const ScanMatcherOptions& o, int budget, int last_halving, Rng* rng,
-           Climb* c) {
+bool climb(const Score& score, const Objective& objective, const ScanMatcherOptions& o, int budget,
+           int last_halving, Rng* rng, Climb* c) {
   while (c->iterations < budget) {
     Pose2D candidate = c->pose;
     // Alternate translation and rotation mutations: a wild turn would otherwise
@@ -35,10 +56,12 @@ bool climb(const Score& score, const ScanMatcherOptions& o, int budget, int last
     if (kind != 0)
       candidate.theta = normalizeAngle(candidate.theta + rng->normal(c->sigma_theta));
     const ScanFit fit = score(candidate);
+    const double cost = objective(candidate, fit);
     ++c->iterations;
-    if (fit.betterThan(c->fit)) {
+    if (cost < c->cost) {
       c->pose = candidate;  // best = current, as the report's Algorithm 4 intends
       c->fit = fit;
+      c->cost = cost;
       ++c->improvements;
       c->failures = 0;
       continue;
@@ -58,10 +81,13 @@ bool climb(const Score& score, const ScanMatcherOptions& o, int budget, int last
 }  // namespace
 
 MatchResult matchScan(const OccupancyGrid& grid, const std::vector<Point2D>& points,
-                      const Pose2D& start, const ScanMatcherOptions& options, Rng* rng) {
+                      const Pose2D& start, const ScanMatcherOptions& options, Rng* rng,
+                      const MatchPrior* prior) {
+  const Objective objective{prior};
   MatchResult result;
   result.pose = start;
   result.fit = scoreScan(grid, points, start);
+  result.cost = objective(start, result.fit);
   if (!result.fit.valid())
     return result;
 
@@ -76,25 +102,30 @@ MatchResult matchScan(const OccupancyGrid& grid, const std::vector<Point2D>& poi
     const int stride = std::max(1, options.coarse_point_stride);
     auto coarse = [&](const Pose2D& p) { return scoreScanCoarse(grid, points, p, stride); };
     c.fit = coarse(start);
-    climb(coarse, options, std::min(options.coarse_iterations, options.max_iterations),
+    c.cost = objective(start, c.fit);
+    climb(coarse, objective, options, std::min(options.coarse_iterations, options.max_iterations),
           coarse_halvings - 1, rng, &c);
     c.halvings = coarse_halvings;
     c.sigma_xy = options.sigma_xy / (1 << coarse_halvings);
     c.sigma_theta = options.sigma_theta / (1 << coarse_halvings);
     c.failures = 0;
     c.fit = scoreScan(grid, points, c.pose);
+    c.cost = objective(c.pose, c.fit);
     // Never end worse than the start.
-    if (!c.fit.betterThan(result.fit)) {
+    if (!(c.cost < result.cost)) {
       c.pose = start;
       c.fit = result.fit;
+      c.cost = result.cost;
     }
   } else {
     c.fit = result.fit;
+    c.cost = result.cost;
   }
   auto fine = [&](const Pose2D& p) { return scoreScan(grid, points, p); };
-  climb(fine, options, options.max_iterations, options.max_halvings, rng, &c);
+  climb(fine, objective, options, options.max_iterations, options.max_halvings, rng, &c);
   result.pose = c.pose;
   result.fit = c.fit;
+  result.cost = c.cost;
   result.iterations = c.iterations;
   result.improvements = c.improvements;
   return result;

@@ -17,10 +17,6 @@ void read(const ParamSource& src, const char* name, T& field) {
   field = src.get(name, field);
 }
 
-void read(const ParamSource& src, const char* name, uint64_t& field) {
-  field = static_cast<uint64_t>(src.get(name, static_cast<int>(field)));
-}
-
 }  // namespace
 
 std::string loadParams(const ParamSource& source, NodeParams* p) {

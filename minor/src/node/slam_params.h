@@ -64,9 +64,11 @@ void visitParams(NodeParams& p, F&& f) {
     "minimum spacing of the hits used for matching (0: all)");
   f("resample_threshold", s.resample_threshold, "", "resample when N_eff < this x particles");
   f("likelihood_temperature", s.likelihood_temperature, "",
-    "softens the sensor model into weights: log w -= n * fit / T");
+    "softens the sensor model into a log-likelihood: -n * fit / T, in weights and climb");
+  f("match_prior", s.match_prior, "",
+    "with odometry, climb to the posterior (fit + motion prior); false: the fit alone");
   f("prior_min_xy", s.prior_min_xy, "m",
-    "weight prior: a match this far from the odometry prediction costs 1/2 (at least)");
+    "motion prior: a match this far from the odometry prediction costs 1/2 (at least)");
   f("prior_min_theta", s.prior_min_theta, "rad", "the same for the heading");
   f("odom_alpha1", s.motion.rot_from_rot, "(rad/rad)^2",
     "rotation noise from rotation (variance factor)");
