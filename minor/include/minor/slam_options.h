@@ -18,6 +18,11 @@ struct SlamOptions {
   double resample_threshold = 0.5;
   /// Scales the sensor model into a log-likelihood: log w += -n * fit / T, where
   /// fit is the normalised mean end-point value and n the number of match points.
+  /// With match_prior it also sets how far a fit may pull a match away from the
+  /// odometry: at T = 10 FR079's stretch of odometry reporting forward motion
+  /// while the robot reversed could not be overridden (2.6 m, every seed); at
+  /// T <= 5 poorly matched scans on ACES more often jumped off it (0.15-0.32 m in
+  /// 2 of 4 seeds).
   double likelihood_temperature = 7.0;
   /// With odometry, a particle whose match lands far from its odometry prediction
   /// loses weight as a Gaussian of three times the motion noise, at least this wide.
