@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -43,7 +44,15 @@ void usage() {
                "       slam_offline --print-params | --print-params-markdown\n";
 }
 
+// The high-water mark of this process's own memory. getrusage's ru_maxrss is not
+// used: on Linux it keeps the parent's peak across fork and exec, so a run started
+// from a large process (a Python benchmark) would report that process's size.
 double peakRssMb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0)
+      return std::atof(line.c_str() + 6) / 1024.0;  // kB
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   return ru.ru_maxrss / 1024.0;
