@@ -248,9 +248,11 @@ class SlamNodeCheck(unittest.TestCase):
 
         n_maps, n_particles = self.map.snapshot()[0], self.particles.snapshot()[0]
         self.assertTrue(self.pause(False).success)
-        first = self.map.wait_count(n_maps, timeout=15.0,
-                                    predicate=lambda m: m.header.stamp > reset_at)
-        self.assertIsNotNone(first, "no map published after ~reset")
+        # ~reset publishes the emptied map at once; wait for the first one with a scan in it.
+        first = self.map.wait_count(
+            n_maps, timeout=15.0,
+            predicate=lambda m: m.header.stamp > reset_at and known_cells(m) > 0)
+        self.assertIsNotNone(first, "no map with a scan in it published after ~reset")
         after = known_cells(first)
         rospy.loginfo("known cells: %d before ~reset, %d right after, %d in the next map",
                       before, emptied, after)
