@@ -283,3 +283,42 @@ TEST(ParticleFilter, CovarianceReflectsTheCloud) {
   EXPECT_NEAR(c[1], c[3], 1e-15);
   EXPECT_LT(c[0], 0.05);
 }
+
+TEST(ParticleFilter, ScansCorrectOdometryThatMisjudgesDistance) {
+  // A 40 m corridor with door niches, seen by a forward-only 180-degree laser
+  // (1 degree, 50 m, 1 cm noise) while odometry overstates or understates every
+  // step by 3 %: the motion prior must not drag the estimate to the odometry.
+  SyntheticWorld w;
+  for (double x = -1.0; x < 45.0; x += 3.0) {
+    w.addSegment({x, 1.0}, {x + 2.0, 1.0});
+    w.addSegment({x + 2.0, 1.0}, {x + 2.0, 1.3});
+    w.addSegment({x + 2.0, 1.3}, {x + 3.0, 1.3});
+    w.addSegment({x + 3.0, 1.3}, {x + 3.0, 1.0});
+    w.addSegment({x + 0.5, -1.0}, {x + 2.5, -1.0});
+    w.addSegment({x + 2.5, -1.0}, {x + 2.5, -1.3});
+    w.addSegment({x + 2.5, -1.3}, {x + 3.5, -1.3});
+    w.addSegment({x + 3.5, -1.3}, {x + 3.5, -1.0});
+  }
+  for (double odom_scale : {0.97, 1.03}) {
+    SlamOptions o;
+    o.particles = 3;
+    o.threads = 2;
+    o.scan.match_point_spacing = 0.05;
+    ParticleFilter pf(o);
+    Rng rng(11);
+    const Pose2D start(0.0123, 0.0371, 0.0);  // off the cell grid
+    Pose2D truth = start, odom;
+    for (int i = 0; i <= 200; ++i) {
+      pf.addScan(w.scan(truth, 180, -kPi / 2, kPi / 180, 0.1, 50.0, 0.01, &rng), LaserMount(),
+                 0.2 * i, odom);
+      truth = truth.compose(Pose2D(0.2, 0.0, 0.0));
+      odom = odom.compose(Pose2D(0.2 * odom_scale, 0.0, 0.0));
+    }
+    // The filter's map frame is the first pose: 40 m travelled, and odometry
+    // would say 38.8 or 41.2.
+    const Pose2D e = pf.bestPose();
+    EXPECT_NEAR(e.x, 40.0, 0.1) << "odometry scale " << odom_scale;
+    EXPECT_NEAR(e.y, 0.0, 0.1) << "odometry scale " << odom_scale;
+    EXPECT_NEAR(e.theta, 0.0, 0.01) << "odometry scale " << odom_scale;
+  }
+}
