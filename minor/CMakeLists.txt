@@ -41,6 +41,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # --- the ROS-free core: knows nothing of ROS, tested with gtest alone ---
 add_library(${PROJECT_NAME}_core
+  src/core/dense_trajectory.cpp
   src/core/laser_scan.cpp
   src/core/map_export.cpp
   src/core/map_update.cpp

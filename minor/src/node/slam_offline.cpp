@@ -7,6 +7,7 @@
 //   slam_offline --print-params | --print-params-markdown
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,18 +26,13 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include "map_files.h"
+#include "minor/dense_trajectory.h"
 #include "msg_conversion.h"
 #include "scan_processor.h"
 
 namespace {
 
 using minor::Pose2D;
-
-struct ScanRecord {
-  double stamp;
-  bool processed;
-  std::optional<Pose2D> odom;
-};
 
 void usage() {
   std::cerr << "usage: slam_offline --bag FILE [--bag FILE ...] --out DIR [--params FILE.yaml]\n"
@@ -56,41 +52,6 @@ double peakRssMb() {
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   return ru.ru_maxrss / 1024.0;
-}
-
-// The trajectory at every scan stamp: the best particle's history where it has a
-// pose, odometry carried forward from the last processed scan in between.
-std::vector<minor::StampedPose> fullTrajectory(const std::vector<ScanRecord>& scans,
-                                               const std::vector<minor::StampedPose>& history) {
-  std::vector<minor::StampedPose> out;
-  size_t h = 0;
-  std::optional<minor::StampedPose> anchor;
-  std::optional<Pose2D> anchor_odom;
-  for (const ScanRecord& s : scans) {
-    while (h < history.size() && history[h].stamp <= s.stamp) {
-      anchor = history[h];
-      ++h;
-      anchor_odom.reset();
-    }
-    if (!anchor)
-      continue;  // before the first processed scan
-    if (s.processed && std::abs(anchor->stamp - s.stamp) < 1e-9) {
-      anchor_odom = s.odom;
-      out.push_back(*anchor);
-      continue;
-    }
-    if (!anchor_odom) {
-      // Find the odometry of the anchor's own scan.
-      for (const ScanRecord& r : scans)
-        if (std::abs(r.stamp - anchor->stamp) < 1e-9)
-          anchor_odom = r.odom;
-    }
-    if (anchor_odom && s.odom)
-      out.push_back({s.stamp, anchor->pose.compose(anchor_odom->between(*s.odom))});
-    else
-      out.push_back({s.stamp, anchor->pose});
-  }
-  return out;
 }
 
 }  // namespace
@@ -177,7 +138,7 @@ int main(int argc, char** argv) {
   const auto wall_start = std::chrono::steady_clock::now();
   tf2::BufferCore tf(ros::Duration(3600.0));
   std::unique_ptr<minor::ScanProcessor> processor;
-  std::vector<ScanRecord> records;
+  std::vector<minor::ScanStamp> records;
   std::deque<sensor_msgs::LaserScan::ConstPtr> pending;
   double latest_tf = -1.0, first_stamp = -1.0, last_stamp = -1.0;
   size_t n_scans = 0, n_processed = 0, n_rejected = 0, n_notf = 0;
@@ -205,10 +166,7 @@ int main(int argc, char** argv) {
       first_stamp = t;
     last_stamp = t;
     const auto outcome = processor->process(scan, tf);
-    ScanRecord rec{t,
-                   outcome == minor::ScanProcessor::Outcome::kProcessed ||
-                       outcome == minor::ScanProcessor::Outcome::kTimeJump,
-                   std::nullopt};
+    minor::ScanStamp rec{t, std::nullopt};
     if (params.slam.use_odom) {
       try {
         rec.odom = minor::poseFromTransform(
@@ -313,7 +271,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out_dir);
   const minor::ParticleFilter& pf = processor->filter();
   const auto history = pf.bestTrajectory();
-  const auto traj = fullTrajectory(records, history);
+  const auto traj = minor::denseTrajectory(records, history);
   std::vector<std::pair<double, double>> xy;
   for (const auto& p : traj)
     xy.emplace_back(p.pose.x, p.pose.y);
