@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
   std::vector<minor::ScanStamp> records;
   std::deque<sensor_msgs::LaserScan::ConstPtr> pending;
   double latest_tf = -1.0, first_stamp = -1.0, last_stamp = -1.0;
-  size_t n_scans = 0, n_processed = 0, n_rejected = 0, n_notf = 0;
+  size_t n_scans = 0, n_processed = 0, n_rejected = 0, n_notf = 0, n_resampled = 0;
   std::string base_frame_note;
 
   auto processScan = [&](const sensor_msgs::LaserScan& scan) {
@@ -177,6 +177,8 @@ int main(int argc, char** argv) {
     switch (outcome) {
       case minor::ScanProcessor::Outcome::kProcessed:
         ++n_processed;
+        if (processor->lastUpdate().resampled)
+          ++n_resampled;
         break;
       case minor::ScanProcessor::Outcome::kRejected:
         ++n_rejected;
@@ -303,9 +305,10 @@ int main(int argc, char** argv) {
   char summary[1024];
   std::snprintf(summary, sizeof(summary),
                 "scans: %zu\nscans_processed: %zu\nscans_rejected: %zu\nscans_without_tf: %zu\n"
-                "particles: %d\nwall_time_s: %.3f\nscans_per_s: %.1f\ndata_duration_s: %.3f\n"
+                "resamplings: %zu\nparticles: %d\nwall_time_s: %.3f\nscans_per_s: "
+                "%.1f\ndata_duration_s: %.3f\n"
                 "real_time_factor: %.1f\npeak_rss_mb: %.1f\n",
-                n_scans, n_processed, n_rejected, n_notf, params.slam.particles, wall,
+                n_scans, n_processed, n_rejected, n_notf, n_resampled, params.slam.particles, wall,
                 n_scans / std::max(wall, 1e-9), duration, duration / std::max(wall, 1e-9),
                 peakRssMb());
   std::ofstream(out_dir + "/summary.yaml") << summary;
