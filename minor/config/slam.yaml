@@ -22,7 +22,8 @@ max_range: 0
 no_return_clear_range: 2
 match_point_spacing: 0.05
 resample_threshold: 0.5
-likelihood_temperature: 7
+weight_temperature: 2
+match_temperature: 7
 match_prior: true
 prior_min_xy: 0.1
 prior_min_theta: 0.1

@@ -16,14 +16,20 @@ struct SlamOptions {
   double resolution = 0.05;  // m/cell
   /// Resample when N_eff drops below this fraction of the particle count.
   double resample_threshold = 0.5;
-  /// Scales the sensor model into a log-likelihood: log w += -n * fit / T, where
-  /// fit is the normalised mean end-point value and n the number of match points.
-  /// With match_prior it also sets how far a fit may pull a match away from the
-  /// odometry: at T = 10 FR079's stretch of odometry reporting forward motion
-  /// while the robot reversed could not be overridden (2.6 m, every seed); at
-  /// T <= 5 poorly matched scans on ACES more often jumped off it (0.15-0.32 m in
-  /// 2 of 4 seeds).
-  double likelihood_temperature = 7.0;
+  /// The sensor model as a log-likelihood is -n * fit / T, where fit is the
+  /// normalised mean end-point value and n the number of match points; two uses,
+  /// two temperatures (as GMapping separates its matcher's sigma from lsigma).
+  /// In the particle weights: how sharply the fits tell the particles apart.
+  /// At 7 ACES scored 0.059-0.077 m over four seeds and one FR079 seed in four
+  /// bent (0.81 m); at 2, 0.057-0.061 m and FR079 0.039-0.040 m on all four;
+  /// at 15 ACES bent (1.3-1.7 m).
+  double weight_temperature = 2.0;
+  /// With match_prior, in the climb: how far a fit may pull a match away from
+  /// the odometry. At 10, FR079's stretches of odometry reporting forward motion
+  /// while the robot reversed could not be overridden (2.6 m, every seed); at 5
+  /// or below, poorly matched scans on ACES more often jumped off it (0.15-0.32 m
+  /// in 2 of 4 seeds).
+  double match_temperature = 7.0;
   /// With odometry, a particle whose match lands far from its odometry prediction
   /// loses weight as a Gaussian of three times the motion noise, at least this wide.
   double prior_min_xy = 0.1;     // m

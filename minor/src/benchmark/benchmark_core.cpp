@@ -151,7 +151,7 @@ void runFilter(const char* name, const Run& run, int particles, int threads, int
   o.scan.match_point_spacing = o.resolution;  // what the node defaults to
   // For experiments: MINOR_BENCH_TEMPERATURE, MINOR_BENCH_RESAMPLE override the defaults.
   if (const char* t = std::getenv("MINOR_BENCH_TEMPERATURE"))
-    o.likelihood_temperature = std::atof(t);
+    o.weight_temperature = std::atof(t);
   if (const char* r = std::getenv("MINOR_BENCH_RESAMPLE"))
     o.resample_threshold = std::atof(r);
   ParticleFilter pf(o);

@@ -135,14 +135,14 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
     if (delta) {
       prior = motionPrior(p.pose.compose(*delta), *delta);
       prior->fit_weight =
-          static_cast<double>(points.match.size()) / options_.likelihood_temperature;
+          static_cast<double>(points.match.size()) / options_.match_temperature;
     }
     const MatchResult m = matchScan(p.map, points.match, start, options_.matcher, &rng,
                                     prior && options_.match_prior ? &*prior : nullptr);
     // log w += -n * fit / T - |match - prediction|^2 / (2 sigma^2)
     double lw = p.log_weight;
     if (m.fit.valid())
-      lw -= m.fit.points * m.fit.normalized() / options_.likelihood_temperature;
+      lw -= m.fit.points * m.fit.normalized() / options_.weight_temperature;
     if (prior)
       lw -= prior->cost(m.pose);
     matches[i] = m;

@@ -34,8 +34,10 @@ std::string loadParams(const ParamSource& source, NodeParams* p) {
     err << "max_iterations must be >= 0; ";
   if (p->slam.map.quality <= 0.0 || p->slam.map.quality > 1.0)
     err << "map_quality must be in (0, 1]; ";
-  if (p->slam.likelihood_temperature <= 0.0)
-    err << "likelihood_temperature must be > 0; ";
+  if (p->slam.weight_temperature <= 0.0)
+    err << "weight_temperature must be > 0; ";
+  if (p->slam.match_temperature <= 0.0)
+    err << "match_temperature must be > 0; ";
   if (p->transform_publish_period <= 0.0)
     err << "transform_publish_period must be > 0; ";
   if (p->map_update_interval <= 0.0)

@@ -63,8 +63,10 @@ void visitParams(NodeParams& p, F&& f) {
   f("match_point_spacing", s.scan.match_point_spacing, "m",
     "minimum spacing of the hits used for matching (0: all)");
   f("resample_threshold", s.resample_threshold, "", "resample when N_eff < this x particles");
-  f("likelihood_temperature", s.likelihood_temperature, "",
-    "softens the sensor model into a log-likelihood: -n * fit / T, in weights and climb");
+  f("weight_temperature", s.weight_temperature, "",
+    "particle weights: log w -= n * fit / T (lower: fits tell particles apart more sharply)");
+  f("match_temperature", s.match_temperature, "",
+    "the climb's fit against the motion prior: n * fit / T + prior (lower: fit pulls harder)");
   f("match_prior", s.match_prior, "",
     "with odometry, climb to the posterior (fit + motion prior); false: the fit alone");
   f("prior_min_xy", s.prior_min_xy, "m",

@@ -222,8 +222,8 @@ TEST(ParticleFilter, ResamplingSharesTilesInsteadOfCopyingMaps) {
   SyntheticWorld w;
   const SimRun run = corridorRun(300, 7, &w);  // 12 m: the start is far out of view
   SlamOptions o = testOptions(2);
-  o.resample_threshold = 1.01;      // resample after every scan
-  o.likelihood_temperature = 0.05;  // and let the best particle win, so lineages merge
+  o.resample_threshold = 1.01;  // resample after every scan
+  o.weight_temperature = 0.05;  // and let the best particle win, so lineages merge
   ParticleFilter pf(o);
   runFilter(&pf, run, true);
   const auto& ps = pf.particles();
