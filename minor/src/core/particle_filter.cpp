@@ -134,8 +134,7 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
     std::optional<MatchPrior> prior;
     if (delta) {
       prior = motionPrior(p.pose.compose(*delta), *delta);
-      prior->fit_weight =
-          static_cast<double>(points.match.size()) / options_.match_temperature;
+      prior->fit_weight = static_cast<double>(points.match.size()) / options_.match_temperature;
     }
     const MatchResult m = matchScan(p.map, points.match, start, options_.matcher, &rng,
                                     prior && options_.match_prior ? &*prior : nullptr);
