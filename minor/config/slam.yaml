@@ -22,7 +22,7 @@ max_range: 0
 no_return_clear_range: 2
 match_point_spacing: 0.05
 resample_threshold: 0.5
-weight_temperature: 2
+weight_temperature: 7
 match_temperature: 7
 match_prior: true
 prior_min_xy: 0.1

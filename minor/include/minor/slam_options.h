@@ -20,10 +20,10 @@ struct SlamOptions {
   /// normalised mean end-point value and n the number of match points; two uses,
   /// two temperatures (as GMapping separates its matcher's sigma from lsigma).
   /// In the particle weights: how sharply the fits tell the particles apart.
-  /// At 7 ACES scored 0.059-0.077 m over four seeds and one FR079 seed in four
-  /// bent (0.81 m); at 2, 0.057-0.061 m and FR079 0.039-0.040 m on all four;
-  /// at 15 ACES bent (1.3-1.7 m).
-  double weight_temperature = 2.0;
+  /// Over seeds 0-7, at 7: ACES 0.059-0.077 m (median 0.062), FR079 0.040 m on
+  /// six seeds and 0.81 / 1.20 m on two; at 2: ACES median 0.061 but one seed
+  /// 0.35 m, FR079 also six of eight; at 15 ACES bends (1.3-1.7 m).
+  double weight_temperature = 7.0;
   /// With match_prior, in the climb: how far a fit may pull a match away from
   /// the odometry. At 10, FR079's stretches of odometry reporting forward motion
   /// while the robot reversed could not be overridden (2.6 m, every seed); at 5
