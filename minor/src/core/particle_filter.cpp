@@ -105,8 +105,7 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
   const double interval = stamp - last_stamp_;
   const bool predict = !odom && options_.predict_motion && last_interval_ > 1e-6 && interval > 0.0;
   const double scale = predict ? std::min(interval / last_interval_, 2.0) : 0.0;
-  // Match every particle first and commit afterwards, so that a scan no particle
-  // can place leaves the filter untouched.
+  // Match every particle, then commit the poses and weights together.
   std::vector<MatchResult> matches(n);
   std::vector<double> log_weights(n);
   pool_->parallelFor(n, [&](int i) {
@@ -125,8 +124,8 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
           p.pose, Pose2D(v.x * scale * k, v.y * scale * k, std::clamp(v.theta * scale, -0.8, 0.8)),
           options_.motion, &rng);
     }
-    // With odometry the climb maximises the posterior: the fit weighed as in the
-    // particle weight, times a Gaussian around the odometry prediction three
+    // With odometry the climb maximises the posterior: the fit (at
+    // match_temperature) plus a Gaussian around the odometry prediction three
     // times as wide as the motion noise. A scan that fits about as well anywhere
     // stays where odometry puts it, and a climb cannot wander into another basin
     // of a symmetric place (a square room turned by 90 degrees) for a hair's
