@@ -60,13 +60,32 @@ ScanFit score(const OccupancyGrid& grid, const std::vector<Point2D>& points, con
   const double c = std::cos(pose.theta) * inv, s = std::sin(pose.theta) * inv;
   const double off = static_cast<double>(kFloorOffset) - 0.5 * kScale;
   const double tx = pose.x * inv + off, ty = pose.y * inv + off;
+  // Two passes over blocks of points: first all positions (arithmetic only),
+  // then all lookups, which no longer wait on each other's arithmetic.
+  constexpr int kBlock = 64;
+  int64_t gx[kBlock], gy[kBlock];
   int64_t sum = 0;
   int n = 0;
-  for (size_t i = 0; i < points.size(); i += static_cast<size_t>(stride), ++n) {
-    const Point2D& p = points[i];
-    const int64_t gx = static_cast<int64_t>(c * p.x - s * p.y + tx) - kFloorOffset;
-    const int64_t gy = static_cast<int64_t>(s * p.x + c * p.y + ty) - kFloorOffset;
-    sum += kCoarse ? interpolatedCoarse(grid, gx, gy) : interpolated(grid, gx, gy);
+  const size_t step = static_cast<size_t>(stride);
+  size_t i = 0;
+  while (i < points.size()) {
+    int m = 0;
+    for (; m < kBlock && i < points.size(); ++m, i += step) {
+      const Point2D& p = points[i];
+      gx[m] = static_cast<int64_t>(c * p.x - s * p.y + tx) - kFloorOffset;
+      gy[m] = static_cast<int64_t>(s * p.x + c * p.y + ty) - kFloorOffset;
+    }
+    int64_t part0 = 0, part1 = 0;  // two chains of additions instead of one
+    int k = 0;
+    for (; k + 1 < m; k += 2) {
+      part0 += kCoarse ? interpolatedCoarse(grid, gx[k], gy[k]) : interpolated(grid, gx[k], gy[k]);
+      part1 += kCoarse ? interpolatedCoarse(grid, gx[k + 1], gy[k + 1])
+                       : interpolated(grid, gx[k + 1], gy[k + 1]);
+    }
+    if (k < m)
+      part0 += kCoarse ? interpolatedCoarse(grid, gx[k], gy[k]) : interpolated(grid, gx[k], gy[k]);
+    sum += part0 + part1;
+    n += m;
   }
   fit.points = n;
   // The mean value times 1024.
