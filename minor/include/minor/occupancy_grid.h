@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <climits>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -82,6 +83,25 @@ class OccupancyGrid {
   /// Marks the cell observed and its tile's coarse level stale.
   uint16_t* mutableCell(int cx, int cy);
 
+  /// The tile last written through a cursor: a ray's next cells are mostly in it,
+  /// and it is already this grid's own. Valid while no other grid copies this one.
+  struct WriteCursor {
+    int tile_x = INT_MIN, tile_y = INT_MIN;
+    Tile* tile = nullptr;
+  };
+  uint16_t* mutableCell(int cx, int cy, WriteCursor* cursor) {
+    if ((cx >> kTileBits) != cursor->tile_x || (cy >> kTileBits) != cursor->tile_y) {
+      cursor->tile_x = cx >> kTileBits;
+      cursor->tile_y = cy >> kTileBits;
+      cursor->tile = writableTile(cx, cy);
+    }
+    const int o = cellOffset(cx, cy);
+    Tile* t = cursor->tile;
+    t->coarse_stale[coarseBit(cx, cy) >> 6] |= uint64_t{1} << (coarseBit(cx, cy) & 63);
+    t->observed[o >> 6] |= uint64_t{1} << (o & 63);
+    return &t->cells[o];
+  }
+
   /// Brings the coarse level of the tiles written since the last call up to date,
   /// within this box of cells (updateMap calls it for the box of its scan).
   void refreshCoarse(int min_cx, int min_cy, int max_cx, int max_cy);
@@ -112,11 +132,18 @@ class OccupancyGrid {
   static int cellOffset(int cx, int cy) {
     return ((cy & kTileMask) << kTileBits) | (cx & kTileMask);
   }
+  /// Index of the coarse cell holding cell (cx, cy) within its tile.
+  static int coarseBit(int cx, int cy) {
+    return (((cy & kTileMask) >> kCoarseBits) << (kTileBits - kCoarseBits)) |
+           ((cx & kTileMask) >> kCoarseBits);
+  }
   static int coarseOffset(int qx, int qy) {
     return ((qy & kCoarseTileMask) << (kTileBits - kCoarseBits)) | (qx & kCoarseTileMask);
   }
 
  private:
+  /// The tile of a cell, grown into the grid and made this grid's own.
+  Tile* writableTile(int cx, int cy);
   // Keeps float-to-int conversion a truncation of a positive number, i.e. a floor.
   static constexpr double kIndexOffset = 1 << 24;
   static constexpr int kIndexOffsetInt = 1 << 24;

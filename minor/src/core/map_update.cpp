@@ -66,10 +66,11 @@ void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOption
   }
   grid->reserve(lo_x, lo_y, hi_x, hi_y);
 
+  OccupancyGrid::WriteCursor cursor;
   // Free-space rays of no-return beams first, so that hits drawn after them win.
   for (const Point2D& e : clears) {
     traceLine(ox, oy, grid->cellIndex(e.x), grid->cellIndex(e.y), [&](int x, int y, int, int) {
-      blend(grid->mutableCell(x, y), kCellFree, alpha_free);
+      blend(grid->mutableCell(x, y, &cursor), kCellFree, alpha_free);
       return true;
     });
   }
@@ -89,10 +90,10 @@ void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOption
       // Signed distance of this cell from the hit along the beam.
       const double s = (x * res) * ux + (y * res) * uy + base;
       if (s < -half_hole) {
-        blend(grid->mutableCell(x, y), kCellFree, alpha);
+        blend(grid->mutableCell(x, y, &cursor), kCellFree, alpha);
       } else if (s <= 0.0) {
         const double f = (s + half_hole) / half_hole;  // 0 at the hole's edge, 1 at the hit
-        blend(grid->mutableCell(x, y), static_cast<int>(kCellFree * (1.0 - f)), alpha);
+        blend(grid->mutableCell(x, y, &cursor), static_cast<int>(kCellFree * (1.0 - f)), alpha);
       } else {
         // Behind the hit the V rises as steeply as in front, so that range noise
         // blurs a wall symmetrically instead of pushing it away from the robot
@@ -100,7 +101,7 @@ void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOption
         // nothing behind an obstacle ever turns free.
         const int target =
             std::min(static_cast<int>(kCellFree * (s / half_hole)), static_cast<int>(kCellUnknown));
-        blend(grid->mutableCell(x, y), target, alpha);
+        blend(grid->mutableCell(x, y, &cursor), target, alpha);
       }
       return true;
     });

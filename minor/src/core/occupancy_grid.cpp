@@ -72,7 +72,7 @@ void OccupancyGrid::reserve(int min_cx, int min_cy, int max_cx, int max_cy) {
   nty_ = h;
 }
 
-uint16_t* OccupancyGrid::mutableCell(int cx, int cy) {
+Tile* OccupancyGrid::writableTile(int cx, int cy) {
   reserve(cx, cy, cx, cy);
   auto& slot =
       tiles_[static_cast<size_t>((cy >> kTileBits) - ty0_) * ntx_ + ((cx >> kTileBits) - tx0_)];
@@ -85,12 +85,12 @@ uint16_t* OccupancyGrid::mutableCell(int cx, int cy) {
     // writes (its last reads) before ours.
     std::atomic_thread_fence(std::memory_order_acquire);
   }
-  const int o = cellOffset(cx, cy);
-  const int q = (((cy & kTileMask) >> kCoarseBits) << (kTileBits - kCoarseBits)) |
-                ((cx & kTileMask) >> kCoarseBits);
-  slot->coarse_stale[q >> 6] |= uint64_t{1} << (q & 63);
-  slot->observed[o >> 6] |= uint64_t{1} << (o & 63);
-  return &slot->cells[o];
+  return slot.get();
+}
+
+uint16_t* OccupancyGrid::mutableCell(int cx, int cy) {
+  WriteCursor cursor;
+  return mutableCell(cx, cy, &cursor);
 }
 
 void OccupancyGrid::refreshCoarse(int min_cx, int min_cy, int max_cx, int max_cy) {
