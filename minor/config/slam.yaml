@@ -33,6 +33,7 @@ odom_alpha3: 0.1
 odom_alpha4: 0.02
 minimum_travel_distance: 0.2
 minimum_travel_heading: 0.2
+track_skipped_scans: true
 occupied_threshold: 0.25
 occupied_peak_fraction: 0.4
 occupied_peak_radius: 2

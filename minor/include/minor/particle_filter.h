@@ -62,6 +62,19 @@ class ParticleFilter {
   /// Same, from points already converted (the conversion's status must be kOk).
   UpdateResult addPoints(const ScanPoints& points, double stamp, const std::optional<Pose2D>& odom);
 
+  /// A scan that does not update the filter (one the travel gate skipped).
+  struct TrackRequest {
+    double stamp;  // s
+    Pose2D odom;   // odometry pose of the base at the stamp
+    ScanPoints points;
+  };
+  /// Where the best particle's map puts each scan, in parallel: a climb from the
+  /// best pose moved by odometry since the last update, under the same motion
+  /// prior. Leaves the filter as it is. Nothing for a scan that cannot be
+  /// matched (no odometry, or no points), the prediction for one that fits
+  /// nowhere.
+  std::vector<std::optional<Pose2D>> track(const std::vector<TrackRequest>& scans) const;
+
   /// Forgets everything: no map, particles back at the origin.
   void reset();
 

@@ -11,6 +11,21 @@
 
 namespace minor {
 
+/// The climb for scans between updates (ParticleFilter::track). They start
+/// within a scan's motion of the answer, so the search begins at the fine level
+/// with millimetre steps. On ACES 100 mutations place them as well as 150 or
+/// 600 with the full schedule (short relations 0.0369 / 0.0367 / 0.0366 m).
+inline ScanMatcherOptions trackerDefaults() {
+  ScanMatcherOptions o;
+  o.sigma_xy = 0.01;
+  o.sigma_theta = 0.02;
+  o.max_iterations = 100;
+  o.failures_before_halving = 20;
+  o.max_halvings = 1;
+  o.coarse_halvings = 0;
+  return o;
+}
+
 struct SlamOptions {
   int particles = 10;
   double resolution = 0.05;  // m/cell
@@ -50,6 +65,7 @@ struct SlamOptions {
   ScanOptions scan;
   MapUpdateOptions map;
   ScanMatcherOptions matcher;
+  ScanMatcherOptions tracker = trackerDefaults();
   MotionNoise motion;
 };
 

@@ -184,6 +184,26 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
   return result;
 }
 
+std::vector<std::optional<Pose2D>> ParticleFilter::track(
+    const std::vector<TrackRequest>& scans) const {
+  std::vector<std::optional<Pose2D>> out(scans.size());
+  if (!initialized_ || !last_odom_ || !options_.use_odom)
+    return out;
+  const Particle& p = particles_[best_];
+  pool_->parallelFor(static_cast<int>(scans.size()), [&](int i) {
+    const TrackRequest& r = scans[i];
+    if (r.points.match.empty())
+      return;
+    const Pose2D delta = last_odom_->between(r.odom);
+    MatchPrior prior = motionPrior(p.pose.compose(delta), delta);
+    prior.fit_weight = static_cast<double>(r.points.match.size()) / options_.match_temperature;
+    // Seeded by the stamp: a rerun tracks the same scans the same way.
+    Rng rng(mixSeed(options_.seed ^ mixSeed(static_cast<uint64_t>(std::llround(r.stamp * 1e6)))));
+    out[i] = matchScan(p.map, r.points.match, prior.mean, options_.tracker, &rng, &prior).pose;
+  });
+  return out;
+}
+
 void ParticleFilter::resample(std::vector<double>* weights, uint64_t scan_seed) {
   Rng rng(mixSeed(scan_seed ^ 0x5245534D504C45ULL));
   const std::vector<int> parents = lowVarianceResample(*weights, rng.uniform());

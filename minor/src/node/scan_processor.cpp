@@ -12,10 +12,29 @@ ScanProcessor::ScanProcessor(const NodeParams& params)
     : params_(params), filter_(params.slam), using_odom_(params.slam.use_odom) {}
 
 void ScanProcessor::reset() {
+  pending_tracks_.clear();
+  tracked_.clear();
   filter_.reset();
   map_to_odom_ = Pose2D();
   last_update_odom_.reset();
   last_stamp_ = -1.0;
+}
+
+void ScanProcessor::flushTracking() {
+  if (pending_tracks_.empty())
+    return;
+  const std::vector<std::optional<Pose2D>> poses = filter_.track(pending_tracks_);
+  const Pose2D anchor = filter_.bestPose();
+  for (size_t i = 0; i < poses.size(); ++i)
+    if (poses[i])
+      tracked_.push_back({pending_tracks_[i].stamp, anchor.between(*poses[i])});
+  pending_tracks_.clear();
+}
+
+std::vector<ScanProcessor::TrackedScan> ScanProcessor::takeTracked() {
+  std::vector<TrackedScan> out;
+  out.swap(tracked_);
+  return out;
 }
 
 ros::Time ScanProcessor::sweepEnd(const sensor_msgs::LaserScan& scan) {
@@ -93,10 +112,18 @@ ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan
                        std::abs(d.theta) >= params_.minimum_travel_heading;
     if (!moved) {
       last_stamp_ = stamp;
+      if (params_.track_skipped_scans) {
+        ParticleFilter::TrackRequest r{stamp, *odom, {}};
+        if (convertScan(fromMsg(scan), mountFromTransform(base_to_laser.transform),
+                        params_.slam.scan, &r.points,
+                        sweepMotion(scan, tf, odom)) == ScanStatus::kOk)
+          pending_tracks_.push_back(std::move(r));
+      }
       return Outcome::kSkipped;
     }
   }
 
+  flushTracking();
   const LaserMount mount = mountFromTransform(base_to_laser.transform);
   last_update_ = filter_.addScan(fromMsg(scan), mount, stamp, odom, sweepMotion(scan, tf, odom));
   if (last_update_.status != ScanStatus::kOk) {

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <sensor_msgs/LaserScan.h>
 #include <tf2/buffer_core.h>
@@ -31,6 +32,18 @@ class ScanProcessor {
   /// Why the last scan was not processed, for the caller's (rate-limited) log.
   const std::string& message() const { return message_; }
   const UpdateResult& lastUpdate() const { return last_update_; }
+  /// A scan skipped by the travel gate, matched against the best particle's map
+  /// (with track_skipped_scans): its pose relative to the best particle's pose
+  /// at the last update, the match's share of the motion since then.
+  struct TrackedScan {
+    double stamp;
+    Pose2D motion;
+  };
+  /// Skipped scans wait and are matched together, in parallel, just before the
+  /// next update changes the maps (or at flushTracking()).
+  void flushTracking();
+  /// The tracked scans so far, oldest first; the list is emptied.
+  std::vector<TrackedScan> takeTracked();
 
   ParticleFilter& filter() { return filter_; }
   const ParticleFilter& filter() const { return filter_; }
@@ -59,6 +72,8 @@ class ScanProcessor {
   bool using_odom_ = false;
   std::string message_;
   UpdateResult last_update_;
+  std::vector<ParticleFilter::TrackRequest> pending_tracks_;
+  std::vector<TrackedScan> tracked_;
 };
 
 }  // namespace minor

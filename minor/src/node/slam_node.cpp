@@ -11,13 +11,24 @@
 
 namespace minor {
 
+namespace {
+
+// Tracked scans only refine slam_offline's trajectory file; live, they would
+// cost time on every update and change nothing published.
+NodeParams liveParams(NodeParams params) {
+  params.track_skipped_scans = false;
+  return params;
+}
+
+}  // namespace
+
 SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& params)
     : nh_(nh),
       pnh_(pnh),
       params_(params),
       tf_buffer_(ros::Duration(30.0)),
       tf_listener_(tf_buffer_),
-      processor_(params) {
+      processor_(liveParams(params)) {
   render_options_ = renderOptions(params_);
   map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   metadata_pub_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);

@@ -54,6 +54,31 @@ double peakRssMb() {
   return ru.ru_maxrss / 1024.0;
 }
 
+// denseTrajectory follows odometry between updates. Where a skipped scan was
+// tracked, the motion since the last update is the match's instead: odometry
+// with the tracked matches spliced in, each later increment still odometry's.
+void spliceTracked(const std::vector<minor::ScanProcessor::TrackedScan>& tracked,
+                   const std::vector<bool>& updated, std::vector<minor::ScanStamp>* records) {
+  std::optional<minor::Pose2D> chain, anchor, raw_prev;
+  size_t k = 0;
+  for (size_t i = 0; i < records->size(); ++i) {
+    minor::ScanStamp& rec = (*records)[i];
+    while (k < tracked.size() && tracked[k].stamp < rec.stamp - 1e-9)
+      ++k;
+    if (!rec.odom)
+      continue;
+    const minor::Pose2D raw = *rec.odom;
+    if (!updated[i] && anchor && k < tracked.size() &&
+        std::abs(tracked[k].stamp - rec.stamp) < 1e-9)
+      rec.odom = anchor->compose(tracked[k].motion);
+    else if (chain && raw_prev)
+      rec.odom = chain->compose(raw_prev->between(raw));
+    chain = rec.odom;
+    raw_prev = raw;
+    if (updated[i])
+      anchor = rec.odom;
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -141,8 +166,9 @@ int main(int argc, char** argv) {
   std::vector<minor::ScanStamp> records;
   std::deque<sensor_msgs::LaserScan::ConstPtr> pending;
   double latest_tf = -1.0, first_stamp = -1.0, last_stamp = -1.0;
-  size_t n_scans = 0, n_processed = 0, n_rejected = 0, n_notf = 0, n_resampled = 0;
+  size_t n_scans = 0, n_processed = 0, n_rejected = 0, n_notf = 0, n_resampled = 0, n_mutations = 0;
   std::string base_frame_note;
+  std::vector<bool> record_updated;  // per record: the filter processed that scan
 
   auto processScan = [&](const sensor_msgs::LaserScan& scan) {
     if (!processor) {
@@ -179,6 +205,7 @@ int main(int argc, char** argv) {
         ++n_processed;
         if (processor->lastUpdate().resampled)
           ++n_resampled;
+        n_mutations += static_cast<size_t>(processor->lastUpdate().iterations);
         break;
       case minor::ScanProcessor::Outcome::kRejected:
         ++n_rejected;
@@ -198,9 +225,14 @@ int main(int argc, char** argv) {
       default:
         break;
     }
+    if (outcome == minor::ScanProcessor::Outcome::kTimeJump)
+      record_updated.clear();
     if (outcome != minor::ScanProcessor::Outcome::kNoTransform &&
-        outcome != minor::ScanProcessor::Outcome::kRejected)
+        outcome != minor::ScanProcessor::Outcome::kRejected) {
       records.push_back(rec);
+      record_updated.push_back(outcome == minor::ScanProcessor::Outcome::kProcessed ||
+                               outcome == minor::ScanProcessor::Outcome::kTimeJump);
+    }
   };
 
   for (const std::string& path : bags) {
@@ -273,6 +305,8 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out_dir);
   const minor::ParticleFilter& pf = processor->filter();
   const auto history = pf.bestTrajectory();
+  processor->flushTracking();
+  spliceTracked(processor->takeTracked(), record_updated, &records);
   const auto traj = minor::denseTrajectory(records, history);
   std::vector<std::pair<double, double>> xy;
   for (const auto& p : traj)
@@ -303,14 +337,17 @@ int main(int argc, char** argv) {
   }
   const double duration = last_stamp - first_stamp;
   char summary[1024];
-  std::snprintf(summary, sizeof(summary),
-                "scans: %zu\nscans_processed: %zu\nscans_rejected: %zu\nscans_without_tf: %zu\n"
-                "resamplings: %zu\nparticles: %d\nwall_time_s: %.3f\nscans_per_s: "
-                "%.1f\ndata_duration_s: %.3f\n"
-                "real_time_factor: %.1f\npeak_rss_mb: %.1f\n",
-                n_scans, n_processed, n_rejected, n_notf, n_resampled, params.slam.particles, wall,
-                n_scans / std::max(wall, 1e-9), duration, duration / std::max(wall, 1e-9),
-                peakRssMb());
+  std::snprintf(
+      summary, sizeof(summary),
+      "scans: %zu\nscans_processed: %zu\nscans_rejected: %zu\nscans_without_tf: %zu\n"
+      "resamplings: %zu\nmutations_per_match: %.0f\nparticles: %d\nwall_time_s: %.3f\nscans_per_s: "
+      "%.1f\ndata_duration_s: %.3f\n"
+      "real_time_factor: %.1f\npeak_rss_mb: %.1f\n",
+      n_scans, n_processed, n_rejected, n_notf, n_resampled,
+      static_cast<double>(n_mutations) /
+          std::max<double>(1.0, static_cast<double>(n_processed) * params.slam.particles),
+      params.slam.particles, wall, n_scans / std::max(wall, 1e-9), duration,
+      duration / std::max(wall, 1e-9), peakRssMb());
   std::ofstream(out_dir + "/summary.yaml") << summary;
   std::ofstream(out_dir + "/params.yaml") << minor::formatParams(params);
   std::cout << summary << message << "\n";

@@ -17,8 +17,9 @@ struct NodeParams {
   std::string map_frame = "map";
   std::string odom_frame = "odom";
   std::string base_frame = "base_footprint";
-  double minimum_travel_distance = 0.2;    // m
-  double minimum_travel_heading = 0.2;     // rad
+  double minimum_travel_distance = 0.2;  // m
+  double minimum_travel_heading = 0.2;   // rad
+  bool track_skipped_scans = true;
   double map_update_interval = 2.0;        // s
   double transform_publish_period = 0.05;  // s
   double transform_tolerance = 0.1;        // s
@@ -81,6 +82,8 @@ void visitParams(NodeParams& p, F&& f) {
     "odometry travel between filter updates (0: every scan)");
   f("minimum_travel_heading", p.minimum_travel_heading, "rad",
     "odometry rotation between filter updates (0: every scan)");
+  f("track_skipped_scans", p.track_skipped_scans, "",
+    "slam_offline: match the scans between updates on the best map for the trajectory file");
   f("occupied_threshold", p.occupied_threshold, "",
     "published map: occupied where this share of the beams reaching a cell ended in it");
   f("occupied_peak_fraction", p.occupied_peak_fraction, "",

@@ -322,3 +322,64 @@ TEST(ParticleFilter, ScansCorrectOdometryThatMisjudgesDistance) {
     EXPECT_NEAR(e.theta, 0.0, 0.01) << "odometry scale " << odom_scale;
   }
 }
+
+// A scan between updates is placed by the best map where the odometry misplaced
+// it, and the filter is left exactly as it was.
+TEST(ParticleFilter, TrackPlacesSkippedScansWithoutChangingTheFilter) {
+  const SyntheticWorld w = houseWorld();
+  const SimRun run = makeRun(w, 160, 5);
+  ParticleFilter pf(testOptions(2));
+  for (int i = 0; i < 150; ++i)
+    pf.addScan(run.scans[i], LaserMount(), 0.2 * i, run.odom[i]);
+  const Pose2D best_before = pf.bestPose();
+  const std::vector<double> weights_before = pf.weights();
+  const size_t tiles_before = pf.best().map.tileCount();
+
+  std::vector<ParticleFilter::TrackRequest> requests;
+  std::vector<Pose2D> truth;
+  std::vector<double> odom_error;
+  for (int k = 1; k <= 4; ++k) {
+    const int i = 149 + k;
+    // The scan where the robot really is, odometry that is off by up to 0.1 m.
+    const Pose2D slip(0.025 * k, -0.02 * k, 0.01 * k);
+    ParticleFilter::TrackRequest r{0.2 * i, run.odom[i].compose(slip), {}};
+    ASSERT_EQ(convertScan(run.scans[i], LaserMount(), pf.options().scan, &r.points),
+              ScanStatus::kOk);
+    requests.push_back(r);
+    // Where the map puts the robot: the best pose moved by the true motion.
+    truth.push_back(best_before.compose(run.truth[149].between(run.truth[i])));
+    const Pose2D predicted = best_before.compose(run.odom[149].between(r.odom));
+    odom_error.push_back(std::hypot(predicted.x - truth.back().x, predicted.y - truth.back().y));
+  }
+  const auto tracked = pf.track(requests);
+  ASSERT_EQ(tracked.size(), requests.size());
+  for (size_t k = 0; k < tracked.size(); ++k) {
+    ASSERT_TRUE(tracked[k]);
+    const double err = std::hypot(tracked[k]->x - truth[k].x, tracked[k]->y - truth[k].y);
+    EXPECT_LT(err, 0.03) << "scan " << k << ", odometry off by " << odom_error[k];
+    EXPECT_LT(err, 0.5 * odom_error[k]) << "scan " << k;
+    EXPECT_LT(std::abs(normalizeAngle(tracked[k]->theta - truth[k].theta)), 0.02);
+  }
+  EXPECT_GT(odom_error.back(), 0.1);
+
+  // Nothing changed, and the same request gives the same answer.
+  EXPECT_EQ(pf.bestPose().x, best_before.x);
+  EXPECT_EQ(pf.bestPose().theta, best_before.theta);
+  EXPECT_EQ(pf.weights(), weights_before);
+  EXPECT_EQ(pf.best().map.tileCount(), tiles_before);
+  EXPECT_EQ(pf.scanCount(), 150u);
+  const auto again = pf.track(requests);
+  for (size_t k = 0; k < tracked.size(); ++k)
+    EXPECT_EQ(again[k]->x, tracked[k]->x);
+
+  // Nothing to say without odometry or points, or before the first scan.
+  std::vector<ParticleFilter::TrackRequest> empty{{30.0, run.odom[150], {}}};
+  EXPECT_FALSE(pf.track(empty).front());
+  ParticleFilter fresh(testOptions(1));
+  EXPECT_FALSE(fresh.track(requests).front());
+  SlamOptions no_odom = testOptions(1);
+  no_odom.use_odom = false;
+  ParticleFilter scans_only(no_odom);
+  scans_only.addScan(run.scans[0], LaserMount(), 0.0, std::nullopt);
+  EXPECT_FALSE(scans_only.track(requests).front());
+}
