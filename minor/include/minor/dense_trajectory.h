@@ -15,6 +15,20 @@ struct ScanStamp {
   std::optional<Pose2D> odom;  // odometry pose of the base at the stamp, if known
 };
 
+/// A scan between updates placed by a match (ParticleFilter::track): its pose
+/// relative to the best particle's pose at the last update.
+struct TrackedMotion {
+  double stamp;  // s
+  Pose2D motion;
+};
+
+/// Splices tracked matches into the odometry of `scans` (time order; `updated`
+/// says which scans updated the filter): a tracked scan's odometry becomes that
+/// of the last update composed with its match's motion, and every later
+/// increment stays odometry's, so denseTrajectory follows the matches.
+void spliceTracked(const std::vector<TrackedMotion>& tracked, const std::vector<bool>& updated,
+                   std::vector<ScanStamp>* scans);
+
 /// `scans` and `history` (the best particle's poses at the scans it processed)
 /// in time order. At a processed scan the pose is the filter's; in between, the
 /// odometry path from the last processed scan, bent so that it meets the next

@@ -23,6 +23,30 @@ double pathFraction(const Pose2D& a, const Pose2D& t, const Pose2D& b) {
 
 }  // namespace
 
+void spliceTracked(const std::vector<TrackedMotion>& tracked, const std::vector<bool>& updated,
+                   std::vector<ScanStamp>* scans) {
+  std::optional<Pose2D> chain, anchor, raw_prev;
+  size_t k = 0;
+  for (size_t i = 0; i < scans->size(); ++i) {
+    ScanStamp& s = (*scans)[i];
+    while (k < tracked.size() && tracked[k].stamp < s.stamp - kSameStamp)
+      ++k;
+    if (!s.odom)
+      continue;
+    const Pose2D raw = *s.odom;
+    const bool is_update = i < updated.size() && updated[i];
+    if (!is_update && anchor && k < tracked.size() &&
+        std::abs(tracked[k].stamp - s.stamp) < kSameStamp)
+      s.odom = anchor->compose(tracked[k].motion);
+    else if (chain && raw_prev)
+      s.odom = chain->compose(raw_prev->between(raw));
+    chain = s.odom;
+    raw_prev = raw;
+    if (is_update)
+      anchor = s.odom;
+  }
+}
+
 std::vector<StampedPose> denseTrajectory(const std::vector<ScanStamp>& scans,
                                          const std::vector<StampedPose>& history) {
   // The odometry at every processed scan.

@@ -31,8 +31,8 @@ void ScanProcessor::flushTracking() {
   pending_tracks_.clear();
 }
 
-std::vector<ScanProcessor::TrackedScan> ScanProcessor::takeTracked() {
-  std::vector<TrackedScan> out;
+std::vector<TrackedMotion> ScanProcessor::takeTracked() {
+  std::vector<TrackedMotion> out;
   out.swap(tracked_);
   return out;
 }

@@ -9,6 +9,7 @@
 #include <sensor_msgs/LaserScan.h>
 #include <tf2/buffer_core.h>
 
+#include "minor/dense_trajectory.h"
 #include "minor/particle_filter.h"
 #include "slam_params.h"
 
@@ -32,18 +33,12 @@ class ScanProcessor {
   /// Why the last scan was not processed, for the caller's (rate-limited) log.
   const std::string& message() const { return message_; }
   const UpdateResult& lastUpdate() const { return last_update_; }
-  /// A scan skipped by the travel gate, matched against the best particle's map
-  /// (with track_skipped_scans): its pose relative to the best particle's pose
-  /// at the last update, the match's share of the motion since then.
-  struct TrackedScan {
-    double stamp;
-    Pose2D motion;
-  };
-  /// Skipped scans wait and are matched together, in parallel, just before the
-  /// next update changes the maps (or at flushTracking()).
+  /// With track_skipped_scans, scans skipped by the travel gate are matched on
+  /// the best particle's map (TrackedMotion). Skipped scans wait and are matched together, in
+  /// parallel, just before the next update changes the maps (or at flushTracking()).
   void flushTracking();
   /// The tracked scans so far, oldest first; the list is emptied.
-  std::vector<TrackedScan> takeTracked();
+  std::vector<TrackedMotion> takeTracked();
 
   ParticleFilter& filter() { return filter_; }
   const ParticleFilter& filter() const { return filter_; }
@@ -73,7 +68,7 @@ class ScanProcessor {
   std::string message_;
   UpdateResult last_update_;
   std::vector<ParticleFilter::TrackRequest> pending_tracks_;
-  std::vector<TrackedScan> tracked_;
+  std::vector<TrackedMotion> tracked_;
 };
 
 }  // namespace minor

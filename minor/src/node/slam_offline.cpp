@@ -54,31 +54,6 @@ double peakRssMb() {
   return ru.ru_maxrss / 1024.0;
 }
 
-// denseTrajectory follows odometry between updates. Where a skipped scan was
-// tracked, the motion since the last update is the match's instead: odometry
-// with the tracked matches spliced in, each later increment still odometry's.
-void spliceTracked(const std::vector<minor::ScanProcessor::TrackedScan>& tracked,
-                   const std::vector<bool>& updated, std::vector<minor::ScanStamp>* records) {
-  std::optional<minor::Pose2D> chain, anchor, raw_prev;
-  size_t k = 0;
-  for (size_t i = 0; i < records->size(); ++i) {
-    minor::ScanStamp& rec = (*records)[i];
-    while (k < tracked.size() && tracked[k].stamp < rec.stamp - 1e-9)
-      ++k;
-    if (!rec.odom)
-      continue;
-    const minor::Pose2D raw = *rec.odom;
-    if (!updated[i] && anchor && k < tracked.size() &&
-        std::abs(tracked[k].stamp - rec.stamp) < 1e-9)
-      rec.odom = anchor->compose(tracked[k].motion);
-    else if (chain && raw_prev)
-      rec.odom = chain->compose(raw_prev->between(raw));
-    chain = rec.odom;
-    raw_prev = raw;
-    if (updated[i])
-      anchor = rec.odom;
-  }
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -306,7 +281,7 @@ int main(int argc, char** argv) {
   const minor::ParticleFilter& pf = processor->filter();
   const auto history = pf.bestTrajectory();
   processor->flushTracking();
-  spliceTracked(processor->takeTracked(), record_updated, &records);
+  minor::spliceTracked(processor->takeTracked(), record_updated, &records);
   const auto traj = minor::denseTrajectory(records, history);
   std::vector<std::pair<double, double>> xy;
   for (const auto& p : traj)

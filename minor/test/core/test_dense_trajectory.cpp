@@ -65,3 +65,55 @@ TEST(DenseTrajectory, WithoutOdometryHoldsTheLastPose) {
   expectPose(out[1].pose, 1.0, 2.0, 3.0);
   expectPose(out[2].pose, 2.0, 2.0, 3.0);
 }
+
+TEST(DenseTrajectory, TrackedMatchesReplaceOdometryBetweenUpdates) {
+  // Odometry: 0.1 m per scan along x. Scans 0 and 3 updated the filter; scan 1
+  // was tracked 0.15 m ahead and 0.01 m left of the best pose at scan 0, scan
+  // 2 was skipped without a match, scan 4 was tracked too (from scan 3).
+  std::vector<ScanStamp> scans;
+  for (int k = 0; k <= 4; ++k)
+    scans.push_back({20.0 + k, Pose2D(0.1 * k, 0.0, 0.0)});
+  const std::vector<bool> updated = {true, false, false, true, false};
+  const std::vector<TrackedMotion> tracked = {{21.0, Pose2D(0.15, 0.01, 0.02)},
+                                              {24.0, Pose2D(0.12, 0.0, 0.0)}};
+  std::vector<ScanStamp> spliced = scans;
+  spliceTracked(tracked, updated, &spliced);
+  expectPose(*spliced[0].odom, 0.0, 0.0, 0.0);
+  expectPose(*spliced[1].odom, 0.15, 0.01, 0.02);
+  // Scan 2: odometry's 0.1 m on from scan 1, in scan 1's tracked heading.
+  const Pose2D two = Pose2D(0.15, 0.01, 0.02).compose(Pose2D(0.1, 0.0, 0.0));
+  expectPose(*spliced[2].odom, two.x, two.y, two.theta);
+  const Pose2D three = two.compose(Pose2D(0.1, 0.0, 0.0));
+  expectPose(*spliced[3].odom, three.x, three.y, three.theta);
+  const Pose2D four = three.compose(Pose2D(0.12, 0.0, 0.0));
+  expectPose(*spliced[4].odom, four.x, four.y, four.theta);
+
+  // The dense trajectory follows the match: at scan 1 the best pose at scan 0
+  // moved by the tracked motion, bent by a third of the correction at scan 3,
+  // which is nothing when the filter agrees with the spliced path.
+  const Pose2D start(2.0, 1.0, 0.5);
+  const std::vector<StampedPose> history = {{20.0, start}, {23.0, start.compose(three)}};
+  const auto out = denseTrajectory(spliced, history);
+  ASSERT_EQ(out.size(), 5u);
+  const Pose2D at1 = start.compose(Pose2D(0.15, 0.01, 0.02));
+  expectPose(out[1].pose, at1.x, at1.y, at1.theta);
+  const Pose2D at4 = start.compose(four);
+  expectPose(out[4].pose, at4.x, at4.y, at4.theta);
+}
+
+TEST(DenseTrajectory, SpliceIgnoresMatchesItCannotPlace) {
+  // A match for an update scan, one before the first update and one for a scan
+  // without odometry are left out; the odometry chain goes on unchanged.
+  std::vector<ScanStamp> scans = {{1.0, Pose2D(0.0, 0.0, 0.0)},
+                                  {2.0, Pose2D(0.1, 0.0, 0.0)},
+                                  {3.0, std::nullopt},
+                                  {4.0, Pose2D(0.3, 0.0, 0.0)}};
+  const std::vector<bool> updated = {false, true, false, true};
+  const std::vector<TrackedMotion> tracked = {
+      {1.0, Pose2D(9, 9, 0)}, {2.0, Pose2D(9, 9, 0)}, {3.0, Pose2D(9, 9, 0)}};
+  spliceTracked(tracked, updated, &scans);
+  expectPose(*scans[0].odom, 0.0, 0.0, 0.0);
+  expectPose(*scans[1].odom, 0.1, 0.0, 0.0);
+  EXPECT_FALSE(scans[2].odom);
+  expectPose(*scans[3].odom, 0.3, 0.0, 0.0);
+}
