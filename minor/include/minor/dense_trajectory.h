@@ -13,6 +13,7 @@ namespace minor {
 struct ScanStamp {
   double stamp;                // s
   std::optional<Pose2D> odom;  // odometry pose of the base at the stamp, if known
+  bool updated = false;        // the filter processed this scan
 };
 
 /// A scan between updates placed by a match (ParticleFilter::track): its pose
@@ -22,12 +23,11 @@ struct TrackedMotion {
   Pose2D motion;
 };
 
-/// Splices tracked matches into the odometry of `scans` (time order; `updated`
-/// says which scans updated the filter): a tracked scan's odometry becomes that
+/// Splices tracked matches into the odometry of `scans` (time order): a tracked
+/// scan's odometry becomes that
 /// of the last update composed with its match's motion, and every later
 /// increment stays odometry's, so denseTrajectory follows the matches.
-void spliceTracked(const std::vector<TrackedMotion>& tracked, const std::vector<bool>& updated,
-                   std::vector<ScanStamp>* scans);
+void spliceTracked(const std::vector<TrackedMotion>& tracked, std::vector<ScanStamp>* scans);
 
 /// `scans` and `history` (the best particle's poses at the scans it processed)
 /// in time order. At a processed scan the pose is the filter's; in between, the

@@ -11,14 +11,13 @@
 namespace minor {
 
 /// A scan's fit: the mean cell value at the beam end points, times 1024. Lower is
-/// better. A scan with no valid point gets kNoFit, which loses every comparison.
+/// better. A scan with no valid point gets kNoFit; the climb never moves to one.
 struct ScanFit {
   static constexpr int64_t kNoFit = std::numeric_limits<int64_t>::max();
   int64_t value = kNoFit;
   int points = 0;
 
   bool valid() const { return points > 0; }
-  bool betterThan(const ScanFit& o) const { return valid() && value < o.value; }
   /// The mean cell value in [0, 1]: 0 when every end point lies on an obstacle.
   double normalized() const {
     return valid() ? static_cast<double>(value) / (1024.0 * kCellFree) : 1.0;

@@ -23,8 +23,7 @@ double pathFraction(const Pose2D& a, const Pose2D& t, const Pose2D& b) {
 
 }  // namespace
 
-void spliceTracked(const std::vector<TrackedMotion>& tracked, const std::vector<bool>& updated,
-                   std::vector<ScanStamp>* scans) {
+void spliceTracked(const std::vector<TrackedMotion>& tracked, std::vector<ScanStamp>* scans) {
   std::optional<Pose2D> chain, anchor, raw_prev;
   size_t k = 0;
   for (size_t i = 0; i < scans->size(); ++i) {
@@ -34,15 +33,14 @@ void spliceTracked(const std::vector<TrackedMotion>& tracked, const std::vector<
     if (!s.odom)
       continue;
     const Pose2D raw = *s.odom;
-    const bool is_update = i < updated.size() && updated[i];
-    if (!is_update && anchor && k < tracked.size() &&
+    if (!s.updated && anchor && k < tracked.size() &&
         std::abs(tracked[k].stamp - s.stamp) < kSameStamp)
       s.odom = anchor->compose(tracked[k].motion);
     else if (chain && raw_prev)
       s.odom = chain->compose(raw_prev->between(raw));
     chain = s.odom;
     raw_prev = raw;
-    if (is_update)
+    if (s.updated)
       anchor = s.odom;
   }
 }

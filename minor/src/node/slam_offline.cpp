@@ -143,7 +143,6 @@ int main(int argc, char** argv) {
   double latest_tf = -1.0, first_stamp = -1.0, last_stamp = -1.0;
   size_t n_scans = 0, n_processed = 0, n_rejected = 0, n_notf = 0, n_resampled = 0, n_mutations = 0;
   std::string base_frame_note;
-  std::vector<bool> record_updated;  // per record: the filter processed that scan
 
   auto processScan = [&](const sensor_msgs::LaserScan& scan) {
     if (!processor) {
@@ -167,7 +166,9 @@ int main(int argc, char** argv) {
       first_stamp = t;
     last_stamp = t;
     const auto outcome = processor->process(scan, tf);
-    minor::ScanStamp rec{t, std::nullopt};
+    minor::ScanStamp rec{t, std::nullopt,
+                         outcome == minor::ScanProcessor::Outcome::kProcessed ||
+                             outcome == minor::ScanProcessor::Outcome::kTimeJump};
     if (params.slam.use_odom) {
       try {
         rec.odom = minor::poseFromTransform(
@@ -200,14 +201,9 @@ int main(int argc, char** argv) {
       default:
         break;
     }
-    if (outcome == minor::ScanProcessor::Outcome::kTimeJump)
-      record_updated.clear();
     if (outcome != minor::ScanProcessor::Outcome::kNoTransform &&
-        outcome != minor::ScanProcessor::Outcome::kRejected) {
+        outcome != minor::ScanProcessor::Outcome::kRejected)
       records.push_back(rec);
-      record_updated.push_back(outcome == minor::ScanProcessor::Outcome::kProcessed ||
-                               outcome == minor::ScanProcessor::Outcome::kTimeJump);
-    }
   };
 
   for (const std::string& path : bags) {
@@ -281,7 +277,7 @@ int main(int argc, char** argv) {
   const minor::ParticleFilter& pf = processor->filter();
   const auto history = pf.bestTrajectory();
   processor->flushTracking();
-  minor::spliceTracked(processor->takeTracked(), record_updated, &records);
+  minor::spliceTracked(processor->takeTracked(), &records);
   const auto traj = minor::denseTrajectory(records, history);
   std::vector<std::pair<double, double>> xy;
   for (const auto& p : traj)

@@ -73,11 +73,12 @@ TEST(DenseTrajectory, TrackedMatchesReplaceOdometryBetweenUpdates) {
   std::vector<ScanStamp> scans;
   for (int k = 0; k <= 4; ++k)
     scans.push_back({20.0 + k, Pose2D(0.1 * k, 0.0, 0.0)});
-  const std::vector<bool> updated = {true, false, false, true, false};
+  for (int k : {0, 3})
+    scans[k].updated = true;
   const std::vector<TrackedMotion> tracked = {{21.0, Pose2D(0.15, 0.01, 0.02)},
                                               {24.0, Pose2D(0.12, 0.0, 0.0)}};
   std::vector<ScanStamp> spliced = scans;
-  spliceTracked(tracked, updated, &spliced);
+  spliceTracked(tracked, &spliced);
   expectPose(*spliced[0].odom, 0.0, 0.0, 0.0);
   expectPose(*spliced[1].odom, 0.15, 0.01, 0.02);
   // Scan 2: odometry's 0.1 m on from scan 1, in scan 1's tracked heading.
@@ -108,10 +109,10 @@ TEST(DenseTrajectory, SpliceIgnoresMatchesItCannotPlace) {
                                   {2.0, Pose2D(0.1, 0.0, 0.0)},
                                   {3.0, std::nullopt},
                                   {4.0, Pose2D(0.3, 0.0, 0.0)}};
-  const std::vector<bool> updated = {false, true, false, true};
+  scans[1].updated = scans[3].updated = true;
   const std::vector<TrackedMotion> tracked = {
       {1.0, Pose2D(9, 9, 0)}, {2.0, Pose2D(9, 9, 0)}, {3.0, Pose2D(9, 9, 0)}};
-  spliceTracked(tracked, updated, &scans);
+  spliceTracked(tracked, &scans);
   expectPose(*scans[0].odom, 0.0, 0.0, 0.0);
   expectPose(*scans[1].odom, 0.1, 0.0, 0.0);
   EXPECT_FALSE(scans[2].odom);
