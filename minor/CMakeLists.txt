@@ -45,6 +45,7 @@ add_library(${PROJECT_NAME}_core
   src/core/laser_scan.cpp
   src/core/map_export.cpp
   src/core/map_update.cpp
+  src/core/mapper.cpp
   src/core/motion_model.cpp
   src/core/occupancy_grid.cpp
   src/core/particle_filter.cpp
@@ -57,12 +58,14 @@ add_library(${PROJECT_NAME}_core
 target_link_libraries(${PROJECT_NAME}_core Threads::Threads)
 
 add_executable(benchmark_core src/benchmark/benchmark_core.cpp)
+target_include_directories(benchmark_core PRIVATE test/support)
 target_link_libraries(benchmark_core ${PROJECT_NAME}_core)
 
 # --- the ROS shell: message conversion, parameters, the node, the offline runner ---
 add_library(${PROJECT_NAME}_ros
   src/node/map_files.cpp
   src/node/msg_conversion.cpp
+  src/node/offline_runner.cpp
   src/node/param_source.cpp
   src/node/scan_processor.cpp
   src/node/slam_node.cpp
@@ -112,9 +115,8 @@ if(CATKIN_ENABLE_TESTING)
   file(GLOB CORE_TEST_SOURCES ${PROJECT_SOURCE_DIR}/test/core/test_*.cpp)
   catkin_add_gtest(test_core test/core/main.cpp ${CORE_TEST_SOURCES})
   if(TARGET test_core)
+    target_include_directories(test_core PRIVATE test/support)
     target_link_libraries(test_core ${PROJECT_NAME}_core)
-    target_compile_definitions(test_core PRIVATE
-      MINOR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../../shared")
   endif()
 
   # Python unit tests (no ROS master): one pytest run over test/python.

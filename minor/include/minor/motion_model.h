@@ -9,8 +9,7 @@ namespace minor {
 /// Variance factors in amcl's odom_model_diff form: e.g. the translation noise has
 /// standard deviation sqrt(trans_from_trans * d^2 + trans_from_rot * r^2). The
 /// defaults are wide (about 30 % of a step): the spread is what lets particles
-/// find the map that stays consistent; on FR079 narrow noise (5 %) raised the
-/// relation error from 0.045 m to 6 m.
+/// find the map that stays consistent.
 struct MotionNoise {
   double rot_from_rot = 0.1;      // alpha1: (rad/rad)^2
   double rot_from_trans = 0.05;   // alpha2: rad^2/m^2

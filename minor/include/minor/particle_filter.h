@@ -40,9 +40,8 @@ struct Particle {
   std::shared_ptr<const TrajectoryNode> history;
 };
 
-/// What one call to ParticleFilter::addScan did.
+/// What one call to ParticleFilter::addPoints did.
 struct UpdateResult {
-  ScanStatus status = ScanStatus::kOk;
   bool resampled = false;
   double neff = 0.0;
   int iterations = 0;  // mutations evaluated, all particles together
@@ -53,13 +52,9 @@ class ParticleFilter {
   explicit ParticleFilter(const SlamOptions& options);
   ~ParticleFilter();
 
-  /// Processes a scan taken at `stamp` (s). `odom` is the odometry pose of the base
-  /// at that stamp, if any; it is ignored when options.use_odom is false. A scan
-  /// that fails conversion leaves the filter exactly as it was.
-  UpdateResult addScan(const LaserScan& scan, const LaserMount& mount, double stamp,
-                       const std::optional<Pose2D>& odom, const Pose2D& sweep_motion = Pose2D());
-
-  /// Same, from points already converted (the conversion's status must be kOk).
+  /// Updates the filter with a scan taken at `stamp` (s), converted to points in
+  /// the base frame (convertScan). `odom` is the odometry pose of the base at that
+  /// stamp, if any; it is ignored when options.use_odom is false.
   UpdateResult addPoints(const ScanPoints& points, double stamp, const std::optional<Pose2D>& odom);
 
   /// A scan that does not update the filter (one the travel gate skipped).
@@ -85,7 +80,6 @@ class ParticleFilter {
   const std::vector<Particle>& particles() const { return particles_; }
   /// Normalised weights, in the particles' order.
   std::vector<double> weights() const;
-  int bestIndex() const { return best_; }
   const Particle& best() const { return particles_[best_]; }
   Pose2D bestPose() const { return particles_[best_].pose; }
   /// Weighted covariance of (x, y, theta) over the cloud, row-major 3x3.
@@ -96,8 +90,6 @@ class ParticleFilter {
   /// The best particle's history with its scans, oldest first: renderMap() draws
   /// the map users see from it.
   std::vector<PosedScan> bestScans() const;
-  /// The odometry pose of the last processed scan, if any.
-  std::optional<Pose2D> lastOdom() const { return last_odom_; }
 
  private:
   void resample(std::vector<double>* weights, uint64_t scan_seed);

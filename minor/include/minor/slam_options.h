@@ -13,8 +13,7 @@ namespace minor {
 
 /// The climb for scans between updates (ParticleFilter::track). They start
 /// within a scan's motion of the answer, so the search begins at the fine level
-/// with millimetre steps. On ACES 100 mutations place them as well as 150 or
-/// 600 with the full schedule (short relations 0.0369 / 0.0367 / 0.0366 m).
+/// with millimetre steps.
 inline ScanMatcherOptions trackerDefaults() {
   ScanMatcherOptions o;
   o.sigma_xy = 0.01;
@@ -35,15 +34,9 @@ struct SlamOptions {
   /// normalised mean end-point value and n the number of match points; two uses,
   /// two temperatures (as GMapping separates its matcher's sigma from lsigma).
   /// In the particle weights: how sharply the fits tell the particles apart.
-  /// Over seeds 0-7, at 7: ACES 0.059-0.077 m (median 0.062), FR079 0.040 m on
-  /// six seeds and 0.81 / 1.20 m on two; at 2: ACES median 0.061 but one seed
-  /// 0.35 m, FR079 also six of eight; at 15 ACES bends (1.3-1.7 m).
   double weight_temperature = 7.0;
   /// With match_prior, in the climb: how far a fit may pull a match away from
-  /// the odometry. At 10, FR079's stretches of odometry reporting forward motion
-  /// while the robot reversed could not be overridden (2.6 m, every seed); at 5
-  /// or below, poorly matched scans on ACES more often jumped off it (0.15-0.32 m
-  /// in 2 of 4 seeds).
+  /// the odometry.
   double match_temperature = 7.0;
   /// With odometry, a particle whose match lands far from its odometry prediction
   /// loses weight as a Gaussian of three times the motion noise, at least this wide.
@@ -61,6 +54,12 @@ struct SlamOptions {
   bool predict_motion = false;
   uint64_t seed = 0;
   int threads = 0;  // 0: one per hardware thread
+  /// With odometry, the filter is updated only after this much travel since the
+  /// last update (0: every scan); the scans in between are gated.
+  double minimum_travel_distance = 0.2;  // m
+  double minimum_travel_heading = 0.2;   // rad
+  /// Gated scans are matched on the best particle's map for the trajectory.
+  bool track_skipped_scans = true;
 
   ScanOptions scan;
   MapUpdateOptions map;

@@ -22,8 +22,9 @@
 #include <string>
 #include <vector>
 
+#include "filter_input.h"
 #include "minor/particle_filter.h"
-#include "minor/synthetic_world.h"
+#include "synthetic_world.h"
 
 namespace minor {
 namespace {
@@ -158,7 +159,7 @@ void runFilter(const char* name, const Run& run, int particles, int threads, int
   const auto t0 = std::chrono::steady_clock::now();
   long iters = 0;
   for (size_t i = 0; i < run.scans.size(); ++i)
-    iters += pf.addScan(run.scans[i], LaserMount(), 0.2 * i, run.odom[i]).iterations;
+    iters += addScan(&pf, run.scans[i], 0.2 * i, run.odom[i]).iterations;
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   size_t tiles = 0;
   for (const Particle& p : pf.particles())

@@ -45,20 +45,6 @@ void ParticleFilter::reset() {
   neff_ = static_cast<double>(options_.particles);
 }
 
-UpdateResult ParticleFilter::addScan(const LaserScan& scan, const LaserMount& mount, double stamp,
-                                     const std::optional<Pose2D>& odom,
-                                     const Pose2D& sweep_motion) {
-  ScanPoints points;
-  const ScanStatus status = convertScan(scan, mount, options_.scan, &points, sweep_motion);
-  if (status != ScanStatus::kOk) {
-    UpdateResult r;
-    r.status = status;
-    r.neff = neff_;
-    return r;
-  }
-  return addPoints(points, stamp, odom);
-}
-
 MatchPrior ParticleFilter::motionPrior(const Pose2D& predicted, const Pose2D& delta) const {
   const double t = std::hypot(delta.x, delta.y), r = std::abs(delta.theta);
   const MotionNoise& a = options_.motion;

@@ -9,32 +9,11 @@
 namespace minor {
 
 ScanProcessor::ScanProcessor(const NodeParams& params)
-    : params_(params), filter_(params.slam), using_odom_(params.slam.use_odom) {}
+    : params_(params), mapper_(params.slam), using_odom_(params.slam.use_odom) {}
 
 void ScanProcessor::reset() {
-  pending_tracks_.clear();
-  tracked_.clear();
-  filter_.reset();
-  map_to_odom_ = Pose2D();
-  last_update_odom_.reset();
+  mapper_.reset();
   last_stamp_ = -1.0;
-}
-
-void ScanProcessor::flushTracking() {
-  if (pending_tracks_.empty())
-    return;
-  const std::vector<std::optional<Pose2D>> poses = filter_.track(pending_tracks_);
-  const Pose2D anchor = filter_.bestPose();
-  for (size_t i = 0; i < poses.size(); ++i)
-    if (poses[i])
-      tracked_.push_back({pending_tracks_[i].stamp, anchor.between(*poses[i])});
-  pending_tracks_.clear();
-}
-
-std::vector<TrackedMotion> ScanProcessor::takeTracked() {
-  std::vector<TrackedMotion> out;
-  out.swap(tracked_);
-  return out;
 }
 
 ros::Time ScanProcessor::sweepEnd(const sensor_msgs::LaserScan& scan) {
@@ -106,36 +85,17 @@ ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan
     }
   }
 
-  if (odom && last_update_odom_ && filter_.initialized()) {
-    const Pose2D d = last_update_odom_->between(*odom);
-    const bool moved = std::hypot(d.x, d.y) >= params_.minimum_travel_distance ||
-                       std::abs(d.theta) >= params_.minimum_travel_heading;
-    if (!moved) {
-      last_stamp_ = stamp;
-      if (params_.track_skipped_scans) {
-        ParticleFilter::TrackRequest r{stamp, *odom, {}};
-        if (convertScan(fromMsg(scan), mountFromTransform(base_to_laser.transform),
-                        params_.slam.scan, &r.points,
-                        sweepMotion(scan, tf, odom)) == ScanStatus::kOk)
-          pending_tracks_.push_back(std::move(r));
-      }
-      return Outcome::kSkipped;
-    }
-  }
-
-  flushTracking();
-  const LaserMount mount = mountFromTransform(base_to_laser.transform);
-  last_update_ = filter_.addScan(fromMsg(scan), mount, stamp, odom, sweepMotion(scan, tf, odom));
-  if (last_update_.status != ScanStatus::kOk) {
-    message_ = std::string("scan rejected: ") + toString(last_update_.status);
+  ScanInput input{stamp, {}, odom};
+  const ScanStatus status =
+      convertScan(fromMsg(scan), mountFromTransform(base_to_laser.transform), params_.slam.scan,
+                  &input.points, sweepMotion(scan, tf, odom));
+  if (status != ScanStatus::kOk) {
+    message_ = std::string("scan rejected: ") + toString(status);
     return Outcome::kRejected;
   }
   last_stamp_ = stamp;
-  if (odom)
-    last_update_odom_ = odom;
-  const Pose2D best = filter_.bestPose();
-  map_to_odom_ = odom ? best.compose(odom->inverse()) : best;
-  return Outcome::kProcessed;
+  return mapper_.addScan(std::move(input)) == Mapper::Outcome::kUpdated ? Outcome::kProcessed
+                                                                        : Outcome::kSkipped;
 }
 
 }  // namespace minor

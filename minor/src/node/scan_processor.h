@@ -1,16 +1,15 @@
-// Turns LaserScan messages plus tf into particle-filter updates. Shared by the
-// live node and the offline bag runner so that both behave identically.
+// Turns LaserScan messages plus tf into the mapper's input: every scan is
+// converted here, once. Shared by the live node and the offline runner so that
+// both behave identically.
 #pragma once
 
 #include <optional>
 #include <string>
-#include <vector>
 
 #include <sensor_msgs/LaserScan.h>
 #include <tf2/buffer_core.h>
 
-#include "minor/dense_trajectory.h"
-#include "minor/particle_filter.h"
+#include "minor/mapper.h"
 #include "slam_params.h"
 
 namespace minor {
@@ -32,23 +31,16 @@ class ScanProcessor {
 
   /// Why the last scan was not processed, for the caller's (rate-limited) log.
   const std::string& message() const { return message_; }
-  const UpdateResult& lastUpdate() const { return last_update_; }
-  /// With track_skipped_scans, scans skipped by the travel gate are matched on
-  /// the best particle's map (TrackedMotion). Skipped scans wait and are matched together, in
-  /// parallel, just before the next update changes the maps (or at flushTracking()).
-  void flushTracking();
-  /// The tracked scans so far, oldest first; the list is emptied.
-  std::vector<TrackedMotion> takeTracked();
 
-  ParticleFilter& filter() { return filter_; }
-  const ParticleFilter& filter() const { return filter_; }
+  Mapper& mapper() { return mapper_; }
+  const Mapper& mapper() const { return mapper_; }
+  const ParticleFilter& filter() const { return mapper_.filter(); }
   const NodeParams& params() const { return params_; }
 
   /// True while odometry is in use (use_odom and the odom frame exists).
   bool usingOdom() const { return using_odom_; }
   /// map->odom from the best particle (map->base when no odometry is used).
-  Pose2D mapToOdom() const { return map_to_odom_; }
-  double lastStamp() const { return last_stamp_; }
+  Pose2D mapToOdom() const { return mapper_.mapToOdom(); }
 
   void reset();
 
@@ -60,15 +52,10 @@ class ScanProcessor {
                      const std::optional<Pose2D>& odom) const;
 
   NodeParams params_;
-  ParticleFilter filter_;
-  Pose2D map_to_odom_;
-  std::optional<Pose2D> last_update_odom_;
+  Mapper mapper_;
   double last_stamp_ = -1.0;
   bool using_odom_ = false;
   std::string message_;
-  UpdateResult last_update_;
-  std::vector<ParticleFilter::TrackRequest> pending_tracks_;
-  std::vector<TrackedMotion> tracked_;
 };
 
 }  // namespace minor

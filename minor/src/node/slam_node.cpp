@@ -16,7 +16,7 @@ namespace {
 // Tracked scans only refine slam_offline's trajectory file; live, they would
 // cost time on every update and change nothing published.
 NodeParams liveParams(NodeParams params) {
-  params.track_skipped_scans = false;
+  params.slam.track_skipped_scans = false;
   return params;
 }
 

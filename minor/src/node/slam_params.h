@@ -17,9 +17,6 @@ struct NodeParams {
   std::string map_frame = "map";
   std::string odom_frame = "odom";
   std::string base_frame = "base_footprint";
-  double minimum_travel_distance = 0.2;  // m
-  double minimum_travel_heading = 0.2;   // rad
-  bool track_skipped_scans = true;
   double map_update_interval = 2.0;        // s
   double transform_publish_period = 0.05;  // s
   double transform_tolerance = 0.1;        // s
@@ -78,11 +75,11 @@ void visitParams(NodeParams& p, F&& f) {
   f("odom_alpha2", s.motion.rot_from_trans, "rad^2/m^2", "rotation noise from translation");
   f("odom_alpha3", s.motion.trans_from_trans, "(m/m)^2", "translation noise from translation");
   f("odom_alpha4", s.motion.trans_from_rot, "m^2/rad^2", "translation noise from rotation");
-  f("minimum_travel_distance", p.minimum_travel_distance, "m",
+  f("minimum_travel_distance", s.minimum_travel_distance, "m",
     "odometry travel between filter updates (0: every scan)");
-  f("minimum_travel_heading", p.minimum_travel_heading, "rad",
+  f("minimum_travel_heading", s.minimum_travel_heading, "rad",
     "odometry rotation between filter updates (0: every scan)");
-  f("track_skipped_scans", p.track_skipped_scans, "",
+  f("track_skipped_scans", s.track_skipped_scans, "",
     "slam_offline: match the scans between updates on the best map for the trajectory file");
   f("occupied_threshold", p.occupied_threshold, "",
     "published map: occupied where this share of the beams reaching a cell ended in it");

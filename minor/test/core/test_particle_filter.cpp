@@ -4,9 +4,10 @@
 #include <cmath>
 #include <set>
 
+#include "filter_input.h"
 #include "minor/map_export.h"
 #include "minor/particle_filter.h"
-#include "minor/synthetic_world.h"
+#include "synthetic_world.h"
 
 using namespace minor;
 
@@ -82,10 +83,8 @@ double ate(const std::vector<StampedPose>& est, const SimRun& run) {
 
 std::vector<StampedPose> runFilter(ParticleFilter* pf, const SimRun& run, bool use_odom) {
   for (size_t i = 0; i < run.scans.size(); ++i) {
-    const UpdateResult r =
-        pf->addScan(run.scans[i], LaserMount(), 0.2 * i,
-                    use_odom ? std::optional<Pose2D>(run.odom[i]) : std::nullopt);
-    EXPECT_EQ(r.status, ScanStatus::kOk);
+    addScan(pf, run.scans[i], 0.2 * i,
+            use_odom ? std::optional<Pose2D>(run.odom[i]) : std::nullopt);
   }
   return pf->bestTrajectory();
 }
@@ -154,40 +153,6 @@ TEST(ParticleFilter, BitIdenticalAcrossRunsAndThreadCounts) {
   EXPECT_EQ(exportGrid(a.best().map).raw, exportGrid(b.best().map).raw);
   for (size_t i = 0; i < a.particles().size(); ++i)
     EXPECT_EQ(a.particles()[i].pose.x, b.particles()[i].pose.x);
-}
-
-TEST(ParticleFilter, BadScansLeaveTheStateUnchanged) {
-  const SyntheticWorld w = houseWorld();
-  const SimRun run = makeRun(w, 20, 6);
-  ParticleFilter pf(testOptions(2));
-  runFilter(&pf, run, true);
-  const auto before_traj = pf.bestTrajectory();
-  const auto before_map = exportGrid(pf.best().map).raw;
-  const size_t before_count = pf.scanCount();
-
-  std::vector<LaserScan> bad;
-  LaserScan s = run.scans.back();
-  s.ranges.clear();
-  bad.push_back(s);  // zero beams
-  s = run.scans.back();
-  s.ranges.assign(s.ranges.size(), std::numeric_limits<float>::quiet_NaN());
-  bad.push_back(s);  // no valid beam
-  s = run.scans.back();
-  s.angle_increment = std::numeric_limits<double>::quiet_NaN();
-  bad.push_back(s);  // NaN field
-  s = run.scans.back();
-  s.ranges.resize(100);
-  bad.push_back(s);  // sizes disagree
-  const ScanStatus expect[] = {ScanStatus::kEmpty, ScanStatus::kNoValidBeam,
-                               ScanStatus::kBadGeometry, ScanStatus::kSizeMismatch};
-  for (size_t i = 0; i < bad.size(); ++i) {
-    const UpdateResult r = pf.addScan(bad[i], LaserMount(), 100.0, run.odom.back());
-    EXPECT_EQ(r.status, expect[i]);
-  }
-  EXPECT_EQ(pf.scanCount(), before_count);
-  EXPECT_EQ(exportGrid(pf.best().map).raw, before_map);
-  ASSERT_EQ(pf.bestTrajectory().size(), before_traj.size());
-  EXPECT_EQ(pf.bestTrajectory().back().pose.x, before_traj.back().pose.x);
 }
 
 namespace {
@@ -309,8 +274,7 @@ TEST(ParticleFilter, ScansCorrectOdometryThatMisjudgesDistance) {
     const Pose2D start(0.0123, 0.0371, 0.0);  // off the cell grid
     Pose2D truth = start, odom;
     for (int i = 0; i <= 200; ++i) {
-      pf.addScan(w.scan(truth, 180, -kPi / 2, kPi / 180, 0.1, 50.0, 0.01, &rng), LaserMount(),
-                 0.2 * i, odom);
+      addScan(&pf, w.scan(truth, 180, -kPi / 2, kPi / 180, 0.1, 50.0, 0.01, &rng), 0.2 * i, odom);
       truth = truth.compose(Pose2D(0.2, 0.0, 0.0));
       odom = odom.compose(Pose2D(0.2 * odom_scale, 0.0, 0.0));
     }
@@ -330,7 +294,7 @@ TEST(ParticleFilter, TrackPlacesSkippedScansWithoutChangingTheFilter) {
   const SimRun run = makeRun(w, 160, 5);
   ParticleFilter pf(testOptions(2));
   for (int i = 0; i < 150; ++i)
-    pf.addScan(run.scans[i], LaserMount(), 0.2 * i, run.odom[i]);
+    addScan(&pf, run.scans[i], 0.2 * i, run.odom[i]);
   const Pose2D best_before = pf.bestPose();
   const std::vector<double> weights_before = pf.weights();
   const size_t tiles_before = pf.best().map.tileCount();
@@ -380,6 +344,6 @@ TEST(ParticleFilter, TrackPlacesSkippedScansWithoutChangingTheFilter) {
   SlamOptions no_odom = testOptions(1);
   no_odom.use_odom = false;
   ParticleFilter scans_only(no_odom);
-  scans_only.addScan(run.scans[0], LaserMount(), 0.0, std::nullopt);
+  addScan(&scans_only, run.scans[0], 0.0, std::nullopt);
   EXPECT_FALSE(scans_only.track(requests).front());
 }

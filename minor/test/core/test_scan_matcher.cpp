@@ -6,7 +6,7 @@
 #include "minor/map_update.h"
 #include "minor/scan_matcher.h"
 #include "minor/sensor_model.h"
-#include "minor/synthetic_world.h"
+#include "synthetic_world.h"
 
 using namespace minor;
 

@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "minor/laser_scan.h"
-#include "minor/synthetic_world.h"
 #include "minor/trajectory_map.h"
+#include "synthetic_world.h"
 
 using namespace minor;
 

@@ -1,0 +1,68 @@
+// The SLAM system as both front ends drive it (the live node and the offline
+// runner): the travel gate, the particle filter, the tracking of gated scans and
+// the record of every scan from which the trajectory is made. It takes scans
+// already converted to points; it knows nothing of ROS.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "minor/dense_trajectory.h"
+#include "minor/laser_scan.h"
+#include "minor/particle_filter.h"
+#include "minor/pose2d.h"
+#include "minor/slam_options.h"
+
+namespace minor {
+
+/// One scan as the mapper takes it.
+struct ScanInput {
+  double stamp = 0.0;          // s
+  ScanPoints points;           // in the base frame at the stamp, deskewed
+  std::optional<Pose2D> odom;  // odometry pose of the base at the stamp, if known
+};
+
+class Mapper {
+ public:
+  enum class Outcome {
+    kUpdated,  // the filter was updated
+    kGated,    // too little travel since the last update: recorded (and tracked)
+  };
+
+  explicit Mapper(const SlamOptions& options);
+
+  /// Takes one scan, in time order. Odometry is ignored unless options.use_odom.
+  Outcome addScan(ScanInput scan);
+
+  /// Forgets everything: map, particles, trajectory.
+  void reset();
+
+  const ParticleFilter& filter() const { return filter_; }
+  const SlamOptions& options() const { return filter_.options(); }
+  /// What the last update did.
+  const UpdateResult& lastUpdate() const { return last_update_; }
+  /// map->odom from the best particle at the last update (map->base when the
+  /// scan had no odometry).
+  Pose2D mapToOdom() const { return map_to_odom_; }
+
+  /// With track_skipped_scans, gated scans wait and are matched together, in
+  /// parallel, on the best particle's map just before the next update changes
+  /// it; this matches the ones waiting now.
+  void flushTracking();
+
+  /// A pose at every scan recorded since the start (or the last reset): the
+  /// filter's at updates, tracked or odometry motion in between, bent to meet
+  /// the next update (denseTrajectory).
+  std::vector<StampedPose> trajectory();
+
+ private:
+  ParticleFilter filter_;
+  UpdateResult last_update_;
+  Pose2D map_to_odom_;
+  std::optional<Pose2D> last_update_odom_;
+  std::vector<ScanStamp> records_;
+  std::vector<ParticleFilter::TrackRequest> pending_tracks_;
+  std::vector<TrackedMotion> tracked_;
+};
+
+}  // namespace minor

@@ -1,0 +1,65 @@
+// The offline runner: plays recorded bags into the scan processor as fast as it
+// goes, without a ROS master, and writes what a run produced (map, trajectory,
+// summary). slam_offline is a short main around it.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <tf2/buffer_core.h>
+
+#include "scan_processor.h"
+#include "slam_params.h"
+
+namespace minor {
+
+/// What a run counted, for the summary.
+struct OfflineCounts {
+  size_t scans = 0;      // read from the bags
+  size_t processed = 0;  // updated the filter (since the last time jump)
+  size_t rejected = 0;   // malformed
+  size_t no_tf = 0;      // no transform at the stamp
+  size_t resamplings = 0;
+  size_t mutations = 0;
+  double first_stamp = -1.0, last_stamp = -1.0;  // s
+};
+
+class OfflineRunner {
+ public:
+  explicit OfflineRunner(const NodeParams& params);
+  ~OfflineRunner();
+
+  /// Plays every bag, in order, into one run. Returns false with a message when
+  /// a bag cannot be read or lacks the scan topic or tf.
+  bool play(const std::vector<std::string>& bags, const std::string& scan_topic,
+            std::string* error);
+
+  const OfflineCounts& counts() const { return counts_; }
+  /// Null until the first scan arrives (the base frame is chosen then).
+  const ScanProcessor* processor() const { return processor_.get(); }
+  /// The parameters in effect (base_frame may have been changed to the laser's parent).
+  const NodeParams& params() const { return params_; }
+  /// Wall time spent in play(), s.
+  double wallTime() const { return wall_time_; }
+
+  /// Writes map.{pgm,yaml,png,minorgrid}, trajectory.{csv,tum}, summary.yaml and
+  /// params.yaml into `out_dir`. `summary` receives the summary's text.
+  bool writeOutputs(const std::string& out_dir, std::string* summary, std::string* error);
+
+ private:
+  void processScan(const sensor_msgs::LaserScan& scan);
+  bool playBag(const std::string& path, const std::string& scan_topic, std::string* error);
+
+  NodeParams params_;
+  tf2::BufferCore tf_;
+  std::unique_ptr<ScanProcessor> processor_;
+  OfflineCounts counts_;
+  double wall_time_ = 0.0;
+};
+
+/// The high-water mark of this process's resident memory, MB.
+double peakRssMb();
+
+}  // namespace minor
