@@ -18,13 +18,12 @@ find_package(catkin REQUIRED COMPONENTS
   sensor_msgs
   std_srvs
   tf2
-  tf2_eigen
-  tf2_geometry_msgs
   tf2_msgs
   tf2_ros
 )
 find_package(Eigen3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 catkin_python_setup()
 
@@ -32,7 +31,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS diagnostic_updater geometry_msgs message_filters nav_msgs rosbag roscpp
-    sensor_msgs std_srvs tf2 tf2_eigen tf2_geometry_msgs tf2_msgs tf2_ros
+    sensor_msgs std_srvs tf2 tf2_msgs tf2_ros
   DEPENDS EIGEN3
 )
 
@@ -71,7 +70,8 @@ add_library(${PROJECT_NAME}_ros
   src/node/slam_node.cpp
   src/node/slam_params.cpp
 )
-target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES}
+  ${YAML_CPP_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
 
 add_executable(slam_node src/node/slam_node_main.cpp)

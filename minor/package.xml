@@ -18,8 +18,6 @@
   <depend>tf2</depend>
   <depend>tf2_msgs</depend>
   <depend>tf2_ros</depend>
-  <depend>tf2_geometry_msgs</depend>
-  <depend>tf2_eigen</depend>
   <depend>sensor_msgs</depend>
   <depend>message_filters</depend>
   <depend>nav_msgs</depend>
@@ -28,6 +26,7 @@
   <depend>diagnostic_updater</depend>
   <depend>rosbag</depend>
   <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
 
   <exec_depend>rospy</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>

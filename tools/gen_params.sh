@@ -16,7 +16,7 @@ table=$("$OFFLINE" --print-params-markdown)
 import re, sys
 path, table = sys.argv[1], sys.argv[2]
 text = open(path).read()
-head = "| name | type | default | unit | meaning |\n|---|---|---|---|---|\n"
+head = "| name | type | default | unit | range | meaning |\n|---|---|---|---|---|---|\n"
 new = "<!-- params:begin -->\n" + head + table.strip() + "\n<!-- params:end -->"
 text, n = re.subn(r"<!-- params:begin -->.*?<!-- params:end -->", new, text, flags=re.S)
 if n != 1:

@@ -13,9 +13,8 @@ DEBIAN_PKGS=(
   libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-std-srvs
   python3-rosgraph-msgs python3-diagnostic-msgs
-  libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-eigen-dev python3-tf2-ros
-  python3-tf2-geometry-msgs librosbag-dev libdiagnostic-updater-dev libstd-srvs-dev
-  libeigen3-dev libgtest-dev rviz catkin-lint clang-format cppcheck
+  libtf2-ros-dev python3-tf2-ros librosbag-dev libdiagnostic-updater-dev libstd-srvs-dev
+  libeigen3-dev libyaml-cpp-dev libgtest-dev rviz catkin-lint clang-format cppcheck
   python3-numpy python3-yaml python3-pytest python3-matplotlib xvfb imagemagick
   g++ cmake make
 )
@@ -25,9 +24,8 @@ NOETIC_PKGS=(
   ros-noetic-rosnode ros-noetic-rosbag ros-noetic-roslz4
   ros-noetic-sensor-msgs ros-noetic-nav-msgs ros-noetic-geometry-msgs
   ros-noetic-visualization-msgs ros-noetic-std-srvs ros-noetic-rosgraph-msgs
-  ros-noetic-diagnostic-msgs ros-noetic-tf2-ros ros-noetic-tf2-geometry-msgs
-  ros-noetic-tf2-eigen ros-noetic-diagnostic-updater ros-noetic-rviz
-  libeigen3-dev libgtest-dev python3-catkin-lint clang-format cppcheck
+  ros-noetic-diagnostic-msgs ros-noetic-tf2-ros ros-noetic-diagnostic-updater ros-noetic-rviz
+  libeigen3-dev libyaml-cpp-dev libgtest-dev python3-catkin-lint clang-format cppcheck
   python3-numpy python3-yaml python3-pytest python3-matplotlib xvfb imagemagick
   g++ cmake make
 )

@@ -11,7 +11,7 @@ resolution: 0.05
 seed: 0
 threads: 0
 sigma_xy: 0.045
-sigma_theta: 20
+sigma_theta: 0.3490658504
 max_iterations: 1000
 failures_before_halving: 50
 max_halvings: 4

@@ -12,7 +12,7 @@ namespace minor {
 
 struct ScanMatcherOptions {
   double sigma_xy = 0.045;        // m, std of translation mutations
-  double sigma_theta = 0.349066;  // rad (20 deg), std of rotation mutations
+  double sigma_theta = 20.0 * kPi / 180.0;  // rad, std of rotation mutations
   int max_iterations = 1000;      // mutations tried per search
   /// TinySLAM's refinement: after this many failed mutations in a row the sigmas
   /// are halved (0 disables refinement).

@@ -1,129 +1,160 @@
 #include "param_source.h"
 
-#include <algorithm>
-#include <cstdlib>
-#include <fstream>
+#include <cmath>
+
+#include <XmlRpcValue.h>
+#include <ros/param.h>
 
 namespace minor {
 
-double RosParamSource::get(const std::string& name, double fallback) const {
-  double v = fallback;
-  if (!nh_.getParam(name, v)) {
-    int i = 0;
-    if (nh_.getParam(name, i))
-      v = i;  // `particles: 30` style integers for doubles
-  }
-  return v;
-}
-
-int RosParamSource::get(const std::string& name, int fallback) const {
-  int v = fallback;
-  nh_.getParam(name, v);
-  return v;
-}
-
-bool RosParamSource::get(const std::string& name, bool fallback) const {
-  bool v = fallback;
-  nh_.getParam(name, v);
-  return v;
-}
-
-std::string RosParamSource::get(const std::string& name, const std::string& fallback) const {
-  std::string v = fallback;
-  nh_.getParam(name, v);
-  return v;
-}
-
 namespace {
 
-std::string trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos)
-    return "";
-  const size_t b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
+std::string typeName(const XmlRpc::XmlRpcValue& v) {
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      return "a bool";
+    case XmlRpc::XmlRpcValue::TypeInt:
+      return "an integer";
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      return "a number";
+    case XmlRpc::XmlRpcValue::TypeString:
+      return "the string '" + static_cast<std::string>(const_cast<XmlRpc::XmlRpcValue&>(v)) + "'";
+    case XmlRpc::XmlRpcValue::TypeArray:
+      return "a list";
+    case XmlRpc::XmlRpcValue::TypeStruct:
+      return "a dictionary";
+    default:
+      return "a value of another type";
+  }
 }
 
-std::string unquote(const std::string& s) {
-  if (s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front())
-    return s.substr(1, s.size() - 2);
-  return s;
+std::string wrongType(const ros::NodeHandle& nh, const std::string& name, const char* expected,
+                      const XmlRpc::XmlRpcValue& v) {
+  return nh.resolveName(name) + " must be " + expected + " but is " + typeName(v);
 }
 
 }  // namespace
 
+std::string RosParamSource::read(const std::string& name, double* value) const {
+  XmlRpc::XmlRpcValue v;
+  if (!nh_.getParam(name, v))
+    return "";
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble)
+    *value = static_cast<double>(v);
+  else if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
+    *value = static_cast<int>(v);  // `resolution: 1` style integers for doubles
+  else
+    return wrongType(nh_, name, "a number", v);
+  return "";
+}
+
+std::string RosParamSource::read(const std::string& name, long long* value) const {
+  XmlRpc::XmlRpcValue v;
+  if (!nh_.getParam(name, v))
+    return "";
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
+    return wrongType(nh_, name, "an integer", v);
+  *value = static_cast<int>(v);
+  return "";
+}
+
+std::string RosParamSource::read(const std::string& name, bool* value) const {
+  XmlRpc::XmlRpcValue v;
+  if (!nh_.getParam(name, v))
+    return "";
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeBoolean)
+    return wrongType(nh_, name, "true or false", v);
+  *value = static_cast<bool>(v);
+  return "";
+}
+
+std::string RosParamSource::read(const std::string& name, std::string* value) const {
+  XmlRpc::XmlRpcValue v;
+  if (!nh_.getParam(name, v))
+    return "";
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeString)
+    return wrongType(nh_, name, "a string", v);
+  *value = static_cast<std::string>(v);
+  return "";
+}
+
+std::vector<std::string> RosParamSource::names() const {
+  std::vector<std::string> all, mine;
+  ros::param::getParamNames(all);
+  const std::string prefix = nh_.getNamespace() + "/";
+  for (const std::string& n : all)
+    if (n.rfind(prefix, 0) == 0 && n.find('/', prefix.size()) == std::string::npos)
+      mine.push_back(n.substr(prefix.size()));
+  return mine;
+}
+
 bool MapParamSource::loadYaml(const std::string& path, std::string* error) {
-  std::ifstream f(path);
-  if (!f) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
     *error = path + ": cannot open";
     return false;
+  } catch (const YAML::Exception& e) {
+    *error = path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg;
+    return false;
   }
-  std::string line;
-  int number = 0;
-  while (std::getline(f, line)) {
-    ++number;
-    // Strip comments outside quotes (our config files keep values simple).
-    const size_t hash = line.find(" #");
-    if (hash != std::string::npos)
-      line = line.substr(0, hash);
-    if (!line.empty() && line[0] == '#')
-      continue;
-    if (trim(line).empty() || trim(line) == "---")
-      continue;
-    if (line[0] == ' ' || line[0] == '\t') {
-      *error = path + ":" + std::to_string(number) + ": nested values are not supported here";
+  if (root.IsNull())
+    return true;  // an empty file sets nothing
+  if (!root.IsMap()) {
+    *error = path + ": expected 'name: value' lines (a YAML map)";
+    return false;
+  }
+  for (const auto& kv : root) {
+    const std::string where = path + ":" + std::to_string(kv.first.Mark().line + 1);
+    if (!kv.first.IsScalar() || !kv.second.IsScalar()) {
+      *error = where + ": expected 'name: value' with a single value";
       return false;
     }
-    const size_t colon = line.find(':');
-    if (colon == std::string::npos) {
-      *error = path + ":" + std::to_string(number) + ": expected 'name: value'";
-      return false;
-    }
-    const std::string key = trim(line.substr(0, colon));
-    const std::string value = unquote(trim(line.substr(colon + 1)));
-    if (key.empty() || value.empty()) {
-      *error = path + ":" + std::to_string(number) + ": expected 'name: value'";
-      return false;
-    }
-    values_[key] = value;
+    values_[kv.first.Scalar()] = {kv.second, where};
   }
   return true;
 }
 
-double MapParamSource::get(const std::string& name, double fallback) const {
-  const auto it = values_.find(name);
-  if (it == values_.end())
-    return fallback;
-  char* end = nullptr;
-  const double v = std::strtod(it->second.c_str(), &end);
-  return end && *end == '\0' ? v : fallback;
+void MapParamSource::set(const std::string& name, const std::string& value) {
+  values_[name] = {YAML::Node(value), "the command line"};
 }
 
-int MapParamSource::get(const std::string& name, int fallback) const {
+template <typename T>
+std::string MapParamSource::readAs(const std::string& name, const char* what, T* value) const {
   const auto it = values_.find(name);
   if (it == values_.end())
-    return fallback;
-  char* end = nullptr;
-  const long v = std::strtol(it->second.c_str(), &end, 10);
-  return end && *end == '\0' ? static_cast<int>(v) : fallback;
+    return "";
+  try {
+    *value = it->second.node.as<T>();
+  } catch (const YAML::Exception&) {
+    return name + ": '" + it->second.node.Scalar() + "' (" + it->second.origin + ") is not " +
+           what;
+  }
+  return "";
 }
 
-bool MapParamSource::get(const std::string& name, bool fallback) const {
-  const auto it = values_.find(name);
-  if (it == values_.end())
-    return fallback;
-  std::string v = it->second;
-  std::transform(v.begin(), v.end(), v.begin(), ::tolower);
-  if (v == "true" || v == "1" || v == "yes")
-    return true;
-  if (v == "false" || v == "0" || v == "no")
-    return false;
-  return fallback;
+std::string MapParamSource::read(const std::string& name, double* value) const {
+  return readAs(name, "a number", value);
 }
 
-std::string MapParamSource::get(const std::string& name, const std::string& fallback) const {
-  const auto it = values_.find(name);
-  return it == values_.end() ? fallback : it->second;
+std::string MapParamSource::read(const std::string& name, long long* value) const {
+  return readAs(name, "an integer", value);
+}
+
+std::string MapParamSource::read(const std::string& name, bool* value) const {
+  return readAs(name, "true or false", value);
+}
+
+std::string MapParamSource::read(const std::string& name, std::string* value) const {
+  return readAs(name, "a string", value);
+}
+
+std::vector<std::string> MapParamSource::names() const {
+  std::vector<std::string> out;
+  for (const auto& kv : values_)
+    out.push_back(kv.first);
+  return out;
 }
 
 }  // namespace minor

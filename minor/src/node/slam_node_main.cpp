@@ -7,11 +7,17 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "minor");
   ros::NodeHandle nh, pnh("~");
   minor::NodeParams params;
-  const std::string error = minor::loadParams(minor::RosParamSource(pnh), &params);
-  if (!error.empty()) {
-    ROS_FATAL("minor: bad parameters: %s", error.c_str());
+  const minor::RosParamSource source(pnh);
+  const std::vector<std::string> errors = minor::loadParams(source, &params);
+  if (!errors.empty()) {
+    for (const std::string& e : errors)
+      ROS_FATAL("minor: bad parameter %s", e.c_str());
+    ROS_FATAL("minor: not starting: %zu bad parameter(s)", errors.size());
     return 1;
   }
+  for (const std::string& name : minor::unknownParams(source))
+    ROS_WARN("minor: unknown parameter %s/%s is ignored", pnh.getNamespace().c_str(),
+             name.c_str());
   minor::SlamNode node(nh, pnh, params);
   ros::spin();
   return 0;

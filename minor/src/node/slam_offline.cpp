@@ -6,7 +6,6 @@
 //                [--scan-topic /scan] [_name:=value ...]
 //   slam_offline --print-params | --print-params-markdown
 #include <iostream>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -95,23 +94,15 @@ int main(int argc, char** argv) {
   for (const auto& kv : args.overrides)
     source.set(kv.first, kv.second);
   minor::NodeParams params;
-  const std::string bad = minor::loadParams(source, &params);
-  {
-    // Every name given must be a parameter we know: typos should not pass silently.
-    std::set<std::string> known;
-    minor::NodeParams probe;
-    minor::visitParams(probe,
-                       [&](const char* n, auto&, const char*, const char*) { known.insert(n); });
-    for (const auto& kv : source.values())
-      if (!known.count(kv.first)) {
-        std::cerr << "slam_offline: unknown parameter '" << kv.first << "'\n";
-        return 2;
-      }
-  }
-  if (!bad.empty()) {
-    std::cerr << "slam_offline: bad parameters: " << bad << "\n";
+  const std::vector<std::string> errors = minor::loadParams(source, &params);
+  // Every name given must be a parameter we know: typos should not pass silently.
+  const std::vector<std::string> unknown = minor::unknownParams(source);
+  for (const std::string& name : unknown)
+    std::cerr << "slam_offline: unknown parameter '" << name << "'\n";
+  for (const std::string& e : errors)
+    std::cerr << "slam_offline: bad parameter " << e << "\n";
+  if (!unknown.empty() || !errors.empty())
     return 2;
-  }
   if (args.print_params) {
     std::cout << minor::formatParams(params);
     return 0;

@@ -1,6 +1,10 @@
 #include "slam_params.h"
 
+#include <algorithm>
+#include <cstdio>
+#include <set>
 #include <sstream>
+#include <type_traits>
 
 namespace minor {
 
@@ -12,39 +16,83 @@ NodeParams::NodeParams() {
 
 namespace {
 
+// Ten significant digits: enough to give back every default exactly enough
+// (20 degrees in radians is 0.3490658504), short for the round ones.
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.10g", v);
+  return buf;
+}
+
 template <typename T>
-void read(const ParamSource& src, const char* name, T& field) {
-  field = src.get(name, field);
+std::string valueText(const T& v) {
+  if constexpr (std::is_same_v<T, bool>)
+    return v ? "true" : "false";
+  else if constexpr (std::is_same_v<T, std::string>)
+    return v;
+  else if constexpr (std::is_integral_v<T>)
+    return std::to_string(v);
+  else
+    return number(static_cast<double>(v));
+}
+
+template <typename T>
+const char* typeName() {
+  return std::is_same_v<T, bool>          ? "bool"
+         : std::is_same_v<T, int>         ? "int"
+         : std::is_same_v<T, std::string> ? "string"
+                                          : "double";
 }
 
 }  // namespace
 
-std::string loadParams(const ParamSource& source, NodeParams* p) {
-  visitParams(*p, [&](const char* name, auto& field, const char*, const char*) {
-    read(source, name, field);
+std::string Limits::text() const {
+  return std::string(min_open ? "(" : "[") + number(min) + ", " + number(max) +
+         (max_open ? ")" : "]");
+}
+
+std::vector<std::string> loadParams(const ParamSource& source, NodeParams* p) {
+  std::vector<std::string> errors;
+  visitParams(*p, [&](const char* name, auto& field, const char* unit, const Limits& limits,
+                      const char*) {
+    using T = std::decay_t<decltype(field)>;
+    // Integers are read wide, so that a huge one is reported against its limits.
+    using Read = std::conditional_t<std::is_same_v<T, int>, long long, T>;
+    Read value = field;
+    const std::string err = source.read(name, &value);
+    if (!err.empty()) {
+      errors.push_back(err);
+      return;
+    }
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (value.empty()) {
+        errors.push_back(std::string(name) + ": must not be empty");
+        return;
+      }
+    } else if constexpr (!std::is_same_v<T, bool>) {
+      if (!limits.admits(static_cast<double>(value))) {
+        errors.push_back(std::string(name) + ": " + valueText(value) + (*unit ? " " : "") + unit +
+                         " is outside " + limits.text());
+        return;
+      }
+    }
+    field = static_cast<T>(value);
   });
   p->slam.seed = static_cast<uint64_t>(p->seed);
-  p->slam.matcher.sigma_theta = p->sigma_theta_deg * kPi / 180.0;
-  std::ostringstream err;
-  if (p->slam.particles < 1)
-    err << "particles must be >= 1; ";
-  if (p->slam.resolution <= 0.0)
-    err << "resolution must be > 0; ";
-  if (p->slam.matcher.max_iterations < 0)
-    err << "max_iterations must be >= 0; ";
-  if (p->slam.map.quality <= 0.0 || p->slam.map.quality > 1.0)
-    err << "map_quality must be in (0, 1]; ";
-  if (p->slam.weight_temperature <= 0.0)
-    err << "weight_temperature must be > 0; ";
-  if (p->slam.match_temperature <= 0.0)
-    err << "match_temperature must be > 0; ";
-  if (p->transform_publish_period <= 0.0)
-    err << "transform_publish_period must be > 0; ";
-  if (p->map_update_interval <= 0.0)
-    err << "map_update_interval must be > 0; ";
-  if (p->scan_queue_size < 1)
-    err << "scan_queue_size must be >= 1; ";
-  return err.str();
+  return errors;
+}
+
+std::vector<std::string> unknownParams(const ParamSource& source) {
+  std::set<std::string> known;
+  NodeParams probe;
+  visitParams(probe, [&](const char* n, auto&, const char*, const Limits&, const char*) {
+    known.insert(n);
+  });
+  std::vector<std::string> unknown;
+  for (const std::string& n : source.names())
+    if (!known.count(n))
+      unknown.push_back(n);
+  return unknown;
 }
 
 RenderOptions renderOptions(const NodeParams& params) {
@@ -57,35 +105,24 @@ RenderOptions renderOptions(const NodeParams& params) {
 
 std::string formatParams(NodeParams params) {
   std::ostringstream out;
-  visitParams(params, [&](const char* name, auto& field, const char*, const char*) {
-    out << name << ": ";
-    if constexpr (std::is_same_v<std::decay_t<decltype(field)>, bool>)
-      out << (field ? "true" : "false");
-    else
-      out << field;
-    out << "\n";
+  visitParams(params, [&](const char* name, auto& field, const char*, const Limits&, const char*) {
+    out << name << ": " << valueText(field) << "\n";
   });
   return out.str();
 }
 
-}  // namespace minor
-
-namespace minor {
-
 std::string formatParamsMarkdown(NodeParams params) {
   std::ostringstream out;
-  visitParams(params, [&](const char* name, auto& field, const char* unit, const char* meaning) {
+  visitParams(params, [&](const char* name, auto& field, const char* unit, const Limits& limits,
+                          const char* meaning) {
     using T = std::decay_t<decltype(field)>;
-    const char* type = std::is_same_v<T, bool>          ? "bool"
-                       : std::is_same_v<T, int>         ? "int"
-                       : std::is_same_v<T, std::string> ? "string"
-                                                        : "double";
-    out << "| `~" << name << "` | " << type << " | `";
-    if constexpr (std::is_same_v<T, bool>)
-      out << (field ? "true" : "false");
-    else
-      out << field;
-    out << "` | " << (*unit ? unit : "-") << " | " << meaning << " |\n";
+    std::string range = "-";
+    if constexpr (std::is_same_v<T, std::string>)
+      range = "not empty";
+    else if constexpr (!std::is_same_v<T, bool>)
+      range = limits.text();
+    out << "| `~" << name << "` | " << typeName<T>() << " | `" << valueText(field) << "` | "
+        << (*unit ? unit : "-") << " | " << range << " | " << meaning << " |\n";
   });
   return out.str();
 }

@@ -1,9 +1,11 @@
-// The node's parameters, declared once: name, field, unit and meaning. Loading,
-// printing (`slam_offline --print-params`) and the README table all come from
-// visitParams, so defaults cannot drift apart.
+// The node's parameters, declared once: name, field, unit, allowed values and
+// meaning. Loading, checking, printing (`slam_offline --print-params`) and the
+// README table all come from visitParams, so they cannot drift apart.
 #pragma once
 
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "minor/slam_options.h"
 #include "minor/trajectory_map.h"
@@ -21,7 +23,6 @@ struct NodeParams {
   double transform_publish_period = 0.05;  // s
   double transform_tolerance = 0.1;        // s
   int scan_queue_size = 2;
-  double sigma_theta_deg = 20.0;
   double occupied_threshold = 0.25;
   double occupied_peak_fraction = 0.4;
   int occupied_peak_radius = 2;
@@ -31,73 +32,111 @@ struct NodeParams {
   NodeParams();
 };
 
-/// Calls f(name, field, unit, meaning) for every parameter, in table order.
+/// The values a number may take: [min, max], an open end excluding its bound.
+/// Strings must not be empty; bools take either value.
+struct Limits {
+  double min = 0.0, max = 0.0;
+  bool min_open = false, max_open = false;
+
+  bool admits(double v) const {
+    return std::isfinite(v) && (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
+  }
+  /// "[1, 10000]", "(0, 1]"
+  std::string text() const;
+};
+inline Limits closed(double lo, double hi) { return {lo, hi, false, false}; }
+/// (0, hi]
+inline Limits positive(double hi) { return {0.0, hi, true, false}; }
+inline const Limits kAny{};  // strings and bools
+
+/// Calls f(name, field, unit, limits, meaning) for every parameter, in table order.
 template <typename F>
 void visitParams(NodeParams& p, F&& f) {
   SlamOptions& s = p.slam;
-  f("map_frame", p.map_frame, "", "frame of the map and the published poses");
-  f("odom_frame", p.odom_frame, "", "odometry frame; map->odom is published");
-  f("base_frame", p.base_frame, "", "robot base frame (REP 105)");
-  f("use_odom", s.use_odom, "", "use odom->base tf as the motion prior; false maps on scans alone");
-  f("predict_motion", s.predict_motion, "",
+  f("map_frame", p.map_frame, "", kAny, "frame of the map and the published poses");
+  f("odom_frame", p.odom_frame, "", kAny, "odometry frame; map->odom is published");
+  f("base_frame", p.base_frame, "", kAny, "robot base frame (REP 105)");
+  f("use_odom", s.use_odom, "", kAny,
+    "use odom->base tf as the motion prior; false maps on scans alone");
+  f("predict_motion", s.predict_motion, "", kAny,
     "without odometry, start each search at constant velocity rather than standing still");
-  f("particles", s.particles, "", "number of particles, each with its own map");
-  f("resolution", s.resolution, "m/cell", "map resolution");
-  f("seed", p.seed, "", "random seed; same input and seed give identical maps");
-  f("threads", s.threads, "", "worker threads for the particles (0: one per core)");
-  f("sigma_xy", s.matcher.sigma_xy, "m", "std of hill-climbing translation mutations");
-  f("sigma_theta", p.sigma_theta_deg, "deg", "std of hill-climbing rotation mutations");
-  f("max_iterations", s.matcher.max_iterations, "", "mutations tried per particle and scan");
-  f("failures_before_halving", s.matcher.failures_before_halving, "",
+  f("particles", s.particles, "", closed(1, 10000), "number of particles, each with its own map");
+  f("resolution", s.resolution, "m/cell", closed(0.005, 1.0), "map resolution");
+  f("seed", p.seed, "", closed(0, 2147483647),
+    "random seed; same input and seed give identical maps");
+  f("threads", s.threads, "", closed(0, 256),
+    "worker threads for the particles (0: one per core)");
+  f("sigma_xy", s.matcher.sigma_xy, "m", positive(1.0),
+    "std of hill-climbing translation mutations");
+  f("sigma_theta", s.matcher.sigma_theta, "rad", positive(kPi),
+    "std of hill-climbing rotation mutations");
+  f("max_iterations", s.matcher.max_iterations, "", closed(0, 1000000),
+    "mutations tried per particle and scan");
+  f("failures_before_halving", s.matcher.failures_before_halving, "", closed(0, 1000000),
     "failed mutations in a row before the sigmas are halved (0: never)");
-  f("max_halvings", s.matcher.max_halvings, "", "halvings before the search may stop early");
-  f("hole_width", s.map.hole_width, "m", "width of TinySLAM's V-shaped hole around each hit");
-  f("map_quality", s.map.quality, "", "blend factor alpha of a hit ray, 0..1");
-  f("no_return_quality", s.map.no_return_quality, "", "blend factor of a no-return ray, 0..1");
-  f("max_range", s.scan.max_range, "m",
+  f("max_halvings", s.matcher.max_halvings, "", closed(0, 30),
+    "halvings before the search may stop early");
+  f("hole_width", s.map.hole_width, "m", closed(0.0, 5.0),
+    "width of TinySLAM's V-shaped hole around each hit");
+  f("map_quality", s.map.quality, "", positive(1.0), "blend factor alpha of a hit ray");
+  f("no_return_quality", s.map.no_return_quality, "", closed(0.0, 1.0),
+    "blend factor of a no-return ray");
+  f("max_range", s.scan.max_range, "m", closed(0.0, 1000.0),
     "hits beyond this are used as free space only (0: range_max)");
-  f("no_return_clear_range", s.scan.no_return_clear_range, "m",
+  f("no_return_clear_range", s.scan.no_return_clear_range, "m", closed(0.0, 1000.0),
     "length of free space a no-return beam clears (0: none)");
-  f("match_point_spacing", s.scan.match_point_spacing, "m",
+  f("match_point_spacing", s.scan.match_point_spacing, "m", closed(0.0, 10.0),
     "minimum spacing of the hits used for matching (0: all)");
-  f("resample_threshold", s.resample_threshold, "", "resample when N_eff < this x particles");
-  f("weight_temperature", s.weight_temperature, "",
+  f("resample_threshold", s.resample_threshold, "", closed(0.0, 1.0),
+    "resample when N_eff < this x particles");
+  f("weight_temperature", s.weight_temperature, "", positive(1e6),
     "particle weights: log w -= n * fit / T (lower: fits tell particles apart more sharply)");
-  f("match_temperature", s.match_temperature, "",
+  f("match_temperature", s.match_temperature, "", positive(1e6),
     "the climb's fit against the motion prior: n * fit / T + prior (lower: fit pulls harder)");
-  f("match_prior", s.match_prior, "",
+  f("match_prior", s.match_prior, "", kAny,
     "with odometry, climb to the posterior (fit + motion prior); false: the fit alone");
-  f("prior_min_xy", s.prior_min_xy, "m",
+  f("prior_min_xy", s.prior_min_xy, "m", positive(100.0),
     "motion prior: a match this far from the odometry prediction costs 1/2 (at least)");
-  f("prior_min_theta", s.prior_min_theta, "rad", "the same for the heading");
-  f("odom_alpha1", s.motion.rot_from_rot, "(rad/rad)^2",
+  f("prior_min_theta", s.prior_min_theta, "rad", positive(kPi), "the same for the heading");
+  f("odom_alpha1", s.motion.rot_from_rot, "(rad/rad)^2", closed(0.0, 10.0),
     "rotation noise from rotation (variance factor)");
-  f("odom_alpha2", s.motion.rot_from_trans, "rad^2/m^2", "rotation noise from translation");
-  f("odom_alpha3", s.motion.trans_from_trans, "(m/m)^2", "translation noise from translation");
-  f("odom_alpha4", s.motion.trans_from_rot, "m^2/rad^2", "translation noise from rotation");
-  f("minimum_travel_distance", s.minimum_travel_distance, "m",
+  f("odom_alpha2", s.motion.rot_from_trans, "rad^2/m^2", closed(0.0, 10.0),
+    "rotation noise from translation");
+  f("odom_alpha3", s.motion.trans_from_trans, "(m/m)^2", closed(0.0, 10.0),
+    "translation noise from translation");
+  f("odom_alpha4", s.motion.trans_from_rot, "m^2/rad^2", closed(0.0, 10.0),
+    "translation noise from rotation");
+  f("minimum_travel_distance", s.minimum_travel_distance, "m", closed(0.0, 100.0),
     "odometry travel between filter updates (0: every scan)");
-  f("minimum_travel_heading", s.minimum_travel_heading, "rad",
+  f("minimum_travel_heading", s.minimum_travel_heading, "rad", closed(0.0, 2.0 * kPi),
     "odometry rotation between filter updates (0: every scan)");
-  f("track_skipped_scans", s.track_skipped_scans, "",
+  f("track_skipped_scans", s.track_skipped_scans, "", kAny,
     "slam_offline: match the scans between updates on the best map for the trajectory file");
-  f("occupied_threshold", p.occupied_threshold, "",
+  f("occupied_threshold", p.occupied_threshold, "", positive(1.0),
     "published map: occupied where this share of the beams reaching a cell ended in it");
-  f("occupied_peak_fraction", p.occupied_peak_fraction, "",
+  f("occupied_peak_fraction", p.occupied_peak_fraction, "", closed(0.0, 1.0),
     "published map: occupied cells need this share of the most hits nearby (0: off)");
-  f("occupied_peak_radius", p.occupied_peak_radius, "cells", "neighbourhood of that peak");
-  f("map_update_interval", p.map_update_interval, "s", "period of map publication");
-  f("transform_publish_period", p.transform_publish_period, "s", "period of the map->odom tf");
-  f("transform_tolerance", p.transform_tolerance, "s", "how far the map->odom tf is future-dated");
-  f("scan_queue_size", p.scan_queue_size, "",
+  f("occupied_peak_radius", p.occupied_peak_radius, "cells", closed(0, 20),
+    "neighbourhood of that peak");
+  f("map_update_interval", p.map_update_interval, "s", positive(3600.0),
+    "period of map publication");
+  f("transform_publish_period", p.transform_publish_period, "s", positive(10.0),
+    "period of the map->odom tf");
+  f("transform_tolerance", p.transform_tolerance, "s", closed(0.0, 10.0),
+    "how far the map->odom tf is future-dated");
+  f("scan_queue_size", p.scan_queue_size, "", closed(1, 1000),
     "scans waiting for processing; older ones are dropped");
-  f("map_file", p.map_file, "", "base path that ~save_map writes (.pgm, .yaml, .minorgrid)");
-  f("save_map_on_exit", p.save_map_on_exit, "", "save the map to map_file on shutdown");
+  f("map_file", p.map_file, "", kAny, "base path that ~save_map writes (.pgm, .yaml, .minorgrid)");
+  f("save_map_on_exit", p.save_map_on_exit, "", kAny, "save the map to map_file on shutdown");
 }
 
-/// Reads every parameter (missing ones keep their defaults) and derives the core's
-/// options. Returns a message for values out of range, or "".
-std::string loadParams(const ParamSource& source, NodeParams* params);
+/// Reads every parameter (missing ones keep their defaults), checks each against
+/// its type and limits, and derives the core's options. Returns one message per
+/// bad value ("particles: 0 is outside [1, 10000]"), empty when all are good.
+std::vector<std::string> loadParams(const ParamSource& source, NodeParams* params);
+
+/// The names `source` sets that are not parameters of ours.
+std::vector<std::string> unknownParams(const ParamSource& source);
 
 /// How the published map is drawn from the best particle's scans.
 RenderOptions renderOptions(const NodeParams& params);
@@ -105,9 +144,7 @@ RenderOptions renderOptions(const NodeParams& params);
 /// `name: value` lines of the given parameters, as a shipped YAML would hold them.
 std::string formatParams(NodeParams params);
 
-}  // namespace minor
-
-namespace minor {
-/// The README's parameter table rows: | `~name` | type | default | unit | meaning |
+/// The README's parameter table rows: | `~name` | type | default | unit | range | meaning |
 std::string formatParamsMarkdown(NodeParams params);
+
 }  // namespace minor
