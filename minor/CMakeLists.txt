@@ -119,6 +119,14 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_core ${PROJECT_NAME}_core)
   endif()
 
+  # The ROS shell's conversions, parameters, scan processor and files (no master).
+  file(GLOB NODE_TEST_SOURCES ${PROJECT_SOURCE_DIR}/test/node/test_*.cpp)
+  catkin_add_gtest(test_node test/node/main.cpp ${NODE_TEST_SOURCES})
+  if(TARGET test_node)
+    target_include_directories(test_node PRIVATE src/node test/support)
+    target_link_libraries(test_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+  endif()
+
   # Python unit tests (no ROS master): one pytest run over test/python.
   catkin_run_tests_target(pytest python pytest-python.xml
     COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/python --junit-xml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-python.xml"

@@ -36,8 +36,8 @@ struct Tile {
   uint64_t coarse_stale[kCoarseTileCells / 64] = {};  // coarse cells written since computed
 
   Tile();
-  /// Recomputes `coarse` from `cells`.
-  void refreshCoarse();  // recomputes the stale coarse cells only
+  /// Recomputes the coarse cells marked stale from `cells`, and clears the marks.
+  void refreshCoarse();
   bool coarseStale() const {
     return (coarse_stale[0] | coarse_stale[1] | coarse_stale[2] | coarse_stale[3]) != 0;
   }

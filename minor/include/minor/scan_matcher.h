@@ -11,9 +11,9 @@
 namespace minor {
 
 struct ScanMatcherOptions {
-  double sigma_xy = 0.045;        // m, std of translation mutations
+  double sigma_xy = 0.045;                  // m, std of translation mutations
   double sigma_theta = 20.0 * kPi / 180.0;  // rad, std of rotation mutations
-  int max_iterations = 1000;      // mutations tried per search
+  int max_iterations = 1000;                // mutations tried per search
   /// TinySLAM's refinement: after this many failed mutations in a row the sigmas
   /// are halved (0 disables refinement).
   int failures_before_halving = 50;

@@ -72,7 +72,7 @@ DenseMap renderMap(const std::vector<PosedScan>& scans, double resolution,
   m.origin_x = x0 * resolution;
   m.origin_y = y0 * resolution;
   const size_t n = static_cast<size_t>(m.width) * m.height;
-  // 16-bit counts (saturating) keep a large map's working set small.
+  // 16-bit counts, saturating, keep a large map's working set small.
   std::vector<uint16_t> hits(n, 0), visits(n, 0);
   auto bump = [](uint16_t& c) {
     if (c != 0xFFFF)
@@ -91,9 +91,9 @@ DenseMap renderMap(const std::vector<PosedScan>& scans, double resolution,
       const int ex = cellOf(e.x, inv), ey = cellOf(e.y, inv);
       traceLine(ox, oy, ex, ey, [&](int x, int y, int k, int last) {
         const size_t c = at(x, y);
-        ++visits[c];
+        bump(visits[c]);
         if (k == last)
-          ++hits[c];
+          bump(hits[c]);
         return true;
       });
     }

@@ -128,8 +128,7 @@ std::string MapParamSource::readAs(const std::string& name, const char* what, T*
   try {
     *value = it->second.node.as<T>();
   } catch (const YAML::Exception&) {
-    return name + ": '" + it->second.node.Scalar() + "' (" + it->second.origin + ") is not " +
-           what;
+    return name + ": '" + it->second.node.Scalar() + "' (" + it->second.origin + ") is not " + what;
   }
   return "";
 }

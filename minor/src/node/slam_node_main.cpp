@@ -16,8 +16,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   for (const std::string& name : minor::unknownParams(source))
-    ROS_WARN("minor: unknown parameter %s/%s is ignored", pnh.getNamespace().c_str(),
-             name.c_str());
+    ROS_WARN("minor: unknown parameter %s/%s is ignored", pnh.getNamespace().c_str(), name.c_str());
   minor::SlamNode node(nh, pnh, params);
   ros::spin();
   return 0;

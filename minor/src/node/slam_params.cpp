@@ -53,31 +53,31 @@ std::string Limits::text() const {
 
 std::vector<std::string> loadParams(const ParamSource& source, NodeParams* p) {
   std::vector<std::string> errors;
-  visitParams(*p, [&](const char* name, auto& field, const char* unit, const Limits& limits,
-                      const char*) {
-    using T = std::decay_t<decltype(field)>;
-    // Integers are read wide, so that a huge one is reported against its limits.
-    using Read = std::conditional_t<std::is_same_v<T, int>, long long, T>;
-    Read value = field;
-    const std::string err = source.read(name, &value);
-    if (!err.empty()) {
-      errors.push_back(err);
-      return;
-    }
-    if constexpr (std::is_same_v<T, std::string>) {
-      if (value.empty()) {
-        errors.push_back(std::string(name) + ": must not be empty");
-        return;
-      }
-    } else if constexpr (!std::is_same_v<T, bool>) {
-      if (!limits.admits(static_cast<double>(value))) {
-        errors.push_back(std::string(name) + ": " + valueText(value) + (*unit ? " " : "") + unit +
-                         " is outside " + limits.text());
-        return;
-      }
-    }
-    field = static_cast<T>(value);
-  });
+  visitParams(
+      *p, [&](const char* name, auto& field, const char* unit, const Limits& limits, const char*) {
+        using T = std::decay_t<decltype(field)>;
+        // Integers are read wide, so that a huge one is reported against its limits.
+        using Read = std::conditional_t<std::is_same_v<T, int>, long long, T>;
+        Read value = field;
+        const std::string err = source.read(name, &value);
+        if (!err.empty()) {
+          errors.push_back(err);
+          return;
+        }
+        if constexpr (std::is_same_v<T, std::string>) {
+          if (value.empty()) {
+            errors.push_back(std::string(name) + ": must not be empty");
+            return;
+          }
+        } else if constexpr (!std::is_same_v<T, bool>) {
+          if (!limits.admits(static_cast<double>(value))) {
+            errors.push_back(std::string(name) + ": " + valueText(value) + (*unit ? " " : "") +
+                             unit + " is outside " + limits.text());
+            return;
+          }
+        }
+        field = static_cast<T>(value);
+      });
   p->slam.seed = static_cast<uint64_t>(p->seed);
   return errors;
 }

@@ -44,9 +44,13 @@ struct Limits {
   /// "[1, 10000]", "(0, 1]"
   std::string text() const;
 };
-inline Limits closed(double lo, double hi) { return {lo, hi, false, false}; }
+inline Limits closed(double lo, double hi) {
+  return {lo, hi, false, false};
+}
 /// (0, hi]
-inline Limits positive(double hi) { return {0.0, hi, true, false}; }
+inline Limits positive(double hi) {
+  return {0.0, hi, true, false};
+}
 inline const Limits kAny{};  // strings and bools
 
 /// Calls f(name, field, unit, limits, meaning) for every parameter, in table order.
@@ -64,8 +68,7 @@ void visitParams(NodeParams& p, F&& f) {
   f("resolution", s.resolution, "m/cell", closed(0.005, 1.0), "map resolution");
   f("seed", p.seed, "", closed(0, 2147483647),
     "random seed; same input and seed give identical maps");
-  f("threads", s.threads, "", closed(0, 256),
-    "worker threads for the particles (0: one per core)");
+  f("threads", s.threads, "", closed(0, 256), "worker threads for the particles (0: one per core)");
   f("sigma_xy", s.matcher.sigma_xy, "m", positive(1.0),
     "std of hill-climbing translation mutations");
   f("sigma_theta", s.matcher.sigma_theta, "rad", positive(kPi),

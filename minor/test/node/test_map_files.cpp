@@ -1,0 +1,79 @@
+// Saving a map: map_server's PGM + YAML, the PNG and the lossless grid.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "map_files.h"
+
+using namespace minor;
+
+namespace {
+
+std::string readFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+DenseMap smallMap() {
+  DenseMap m;
+  m.width = 3;
+  m.height = 2;
+  m.resolution = 0.05;
+  m.origin_x = -1.0;
+  m.origin_y = 0.5;
+  m.occupancy = {0, 100, -1, 25, 65, 50};  // row 0 is the bottom row (y = origin_y)
+  m.raw = {65535, 0, 32768, 49151, 22937, 32768};
+  m.observed = {1, 1, 0, 1, 1, 1};
+  return m;
+}
+
+}  // namespace
+
+TEST(MapFiles, WritesMapServerFilesPngAndGridIntoANewFolder) {
+  const std::string dir = ::testing::TempDir() + "minor_map_files/sub";
+  std::filesystem::remove_all(::testing::TempDir() + "minor_map_files");
+  const std::string base = dir + "/map";
+  std::string message;
+  ASSERT_TRUE(saveMapFiles(smallMap(), smallMap(), base, {{-0.95, 0.55}}, &message)) << message;
+  EXPECT_NE(message.find("3x2 cells"), std::string::npos) << message;
+
+  // PGM: top row first; 254 free (<= 25 %), 0 occupied (>= 65 %), 205 unknown.
+  const std::string pgm = readFile(base + ".pgm");
+  const std::string head = "P5\n";
+  ASSERT_EQ(pgm.compare(0, head.size(), head), 0);
+  const std::string pixels = pgm.substr(pgm.size() - 6);
+  EXPECT_EQ(static_cast<unsigned char>(pixels[0]), 254);  // (0, 1): 25 %
+  EXPECT_EQ(static_cast<unsigned char>(pixels[1]), 0);    // (1, 1): 65 %
+  EXPECT_EQ(static_cast<unsigned char>(pixels[2]), 205);  // (2, 1): 50 %
+  EXPECT_EQ(static_cast<unsigned char>(pixels[3]), 254);  // (0, 0): free
+  EXPECT_EQ(static_cast<unsigned char>(pixels[4]), 0);    // (1, 0): occupied
+  EXPECT_EQ(static_cast<unsigned char>(pixels[5]), 205);  // (2, 0): unknown
+
+  const std::string yaml = readFile(base + ".yaml");
+  EXPECT_NE(yaml.find("image: map.pgm\n"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("resolution: 0.050000\n"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("origin: [-1.000000, 0.500000, 0.000000]"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("occupied_thresh: 0.65\nfree_thresh: 0.196\n"), std::string::npos) << yaml;
+
+  const std::string png = readFile(base + ".png");
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+
+  DenseMap grid;
+  std::string err;
+  ASSERT_TRUE(loadRawGrid(base + ".minorgrid", &grid, &err)) << err;
+  EXPECT_EQ(grid.raw, smallMap().raw);
+  EXPECT_EQ(grid.observed, smallMap().observed);
+  EXPECT_EQ(grid.width, 3);
+  EXPECT_DOUBLE_EQ(grid.origin_y, 0.5);
+}
+
+TEST(MapFiles, AFolderThatCannotBeWrittenIsAnError) {
+  std::string message;
+  EXPECT_FALSE(saveMapFiles(smallMap(), smallMap(), "/proc/minor/map", {}, &message));
+  EXPECT_FALSE(message.empty());
+}
