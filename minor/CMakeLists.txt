@@ -40,6 +40,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # --- the ROS-free core: knows nothing of ROS, tested with gtest alone ---
 add_library(${PROJECT_NAME}_core
+  src/core/atomic_file.cpp
   src/core/dense_trajectory.cpp
   src/core/laser_scan.cpp
   src/core/map_export.cpp

@@ -10,7 +10,6 @@
 # map (2.4 m); on FR079 (with the climb on the fit alone) 30 particles with
 # narrower holes and stronger blending gave 4.6 m and cutting hits at 25 m 7.4 m;
 # a wider travel gate (0.3-0.4 m, 0.3 rad) broke FR079 on every seed (2.8-6.8 m).
-max_range: 0.0              # m; 0 uses the laser's own range_max for hits
 no_return_clear_range: 2.0  # m of free space a no-return beam clears
 minimum_travel_distance: 0.2
 minimum_travel_heading: 0.2

@@ -18,7 +18,7 @@ max_halvings: 4
 hole_width: 0.3
 map_quality: 0.1
 no_return_quality: 0.05
-max_range: 0
+max_range: 100
 no_return_clear_range: 2
 match_point_spacing: 0.05
 resample_threshold: 0.5
@@ -34,6 +34,8 @@ odom_alpha4: 0.02
 minimum_travel_distance: 0.2
 minimum_travel_heading: 0.2
 track_skipped_scans: true
+max_odom_speed: 10
+max_odom_turn_rate: 10
 occupied_threshold: 0.25
 occupied_peak_fraction: 0.4
 occupied_peak_radius: 2

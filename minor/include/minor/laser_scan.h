@@ -27,10 +27,16 @@ struct LaserMount {
   bool upside_down = false;
 };
 
+/// At most this many beams in a scan: no planar laser has more, and a message
+/// claiming millions must not make the filter allocate for them.
+constexpr size_t kMaxBeams = 16384;
+
 /// How ranges are interpreted.
 struct ScanOptions {
-  /// Hits further than this are treated as no-return beams (0: use range_max).
-  double max_range = 0.0;  // m
+  /// Hits further than this (or than the scan's range_max) are used as free
+  /// space only, as no-return beams are. It also bounds how far one scan can
+  /// reach, and so how much map a single message can grow.
+  double max_range = 100.0;  // m
   /// No-return beams clear free space up to this length (0: they clear nothing).
   double no_return_clear_range = 0.0;  // m
   /// Hits closer than this to the previous kept match point are left out of scan
@@ -41,6 +47,7 @@ struct ScanOptions {
 enum class ScanStatus {
   kOk,
   kEmpty,         // no beams at all
+  kTooManyBeams,  // more than kMaxBeams
   kBadGeometry,   // non-finite or inconsistent angle/range fields
   kSizeMismatch,  // angle_min/max/increment disagree with ranges.size()
   kNoValidBeam,   // every beam was NaN, -inf, short or otherwise invalid
@@ -56,6 +63,10 @@ struct ScanPoints {
   std::vector<Point2D> match;       // the subset of hits used for scan matching
   int invalid_beams = 0;            // NaN, -inf, below range_min, ...
 };
+
+/// Whether convertScan would accept the scan, without converting it: its fields
+/// agree with each other and at least one beam says something (kOk).
+ScanStatus validateScan(const LaserScan& scan, const ScanOptions& options);
 
 /// Validates and converts a scan. On failure, `out` is left empty.
 /// `sweep_motion` is how the base moved from the first beam to the last one,

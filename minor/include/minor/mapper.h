@@ -25,8 +25,9 @@ struct ScanInput {
 class Mapper {
  public:
   enum class Outcome {
-    kUpdated,  // the filter was updated
-    kGated,    // too little travel since the last update: recorded (and tracked)
+    kUpdated,   // the filter was updated
+    kGated,     // too little travel since the last update: recorded (and tracked)
+    kOdomJump,  // odometry moved implausibly far since the last scan: dropped
   };
 
   explicit Mapper(const SlamOptions& options);
@@ -44,10 +45,16 @@ class Mapper {
   /// map->odom from the best particle at the last update (map->base when the
   /// scan had no odometry).
   Pose2D mapToOdom() const { return map_to_odom_; }
+  /// Gated scans waiting to be tracked (at most a few dozen).
+  size_t pendingTracks() const { return pending_tracks_.size(); }
+  /// The last odometry jump (kOdomJump): its motion in the old odometry frame.
+  Pose2D lastOdomJump() const { return last_jump_; }
 
   /// With track_skipped_scans, gated scans wait and are matched together, in
   /// parallel, on the best particle's map just before the next update changes
-  /// it; this matches the ones waiting now.
+  /// it; this matches the ones waiting now, and map->odom follows the newest.
+  /// A match depends only on the scan and the filter, which does not change
+  /// until the next update: matching now or later gives the same pose.
   void flushTracking();
 
   /// A pose at every scan recorded since the start (or the last reset): the
@@ -60,6 +67,13 @@ class Mapper {
   UpdateResult last_update_;
   Pose2D map_to_odom_;
   std::optional<Pose2D> last_update_odom_;
+  // Odometry as given, at the last scan, and the correction that takes it to the
+  // continuous odometry the filter sees (it absorbs jumps).
+  std::optional<Pose2D> last_raw_odom_;
+  double last_stamp_ = 0.0;
+  Pose2D odom_fix_;
+  bool odom_fixed_ = false;
+  Pose2D last_jump_;
   std::vector<ScanStamp> records_;
   std::vector<ParticleFilter::TrackRequest> pending_tracks_;
   std::vector<TrackedMotion> tracked_;

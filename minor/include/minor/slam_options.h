@@ -60,6 +60,11 @@ struct SlamOptions {
   double minimum_travel_heading = 0.2;   // rad
   /// Gated scans are matched on the best particle's map for the trajectory.
   bool track_skipped_scans = true;
+  /// Odometry that moves faster than this between two scans is a fault (a
+  /// driver reset, a bad message): the scan is dropped and odometry re-anchored
+  /// so that the jump is neither mapped nor followed.
+  double max_odom_speed = 10.0;      // m/s
+  double max_odom_turn_rate = 10.0;  // rad/s
 
   ScanOptions scan;
   MapUpdateOptions map;

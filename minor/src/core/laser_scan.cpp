@@ -11,6 +11,8 @@ const char* toString(ScanStatus status) {
       return "ok";
     case ScanStatus::kEmpty:
       return "scan has no beams";
+    case ScanStatus::kTooManyBeams:
+      return "scan has more beams than any planar laser (16384)";
     case ScanStatus::kBadGeometry:
       return "scan has non-finite or inconsistent angle/range fields";
     case ScanStatus::kSizeMismatch:
@@ -48,20 +50,46 @@ bool sizeAgrees(const LaserScan& s) {
   return std::abs(expected - s.angle_max) <= std::abs(s.angle_increment) * 1.01 + 1e-6;
 }
 
-}  // namespace
-
-ScanStatus convertScan(const LaserScan& scan, const LaserMount& mount, const ScanOptions& options,
-                       ScanPoints* out, const Pose2D& sweep_motion) {
-  *out = ScanPoints();
+ScanStatus checkFields(const LaserScan& scan) {
   if (scan.ranges.empty())
     return ScanStatus::kEmpty;
+  if (scan.ranges.size() > kMaxBeams)
+    return ScanStatus::kTooManyBeams;
   if (!geometryIsSane(scan))
     return ScanStatus::kBadGeometry;
   if (!sizeAgrees(scan))
     return ScanStatus::kSizeMismatch;
+  return ScanStatus::kOk;
+}
 
-  const double max_hit =
-      options.max_range > 0.0 ? std::min(options.max_range, scan.range_max) : scan.range_max;
+}  // namespace
+
+ScanStatus validateScan(const LaserScan& scan, const ScanOptions& options) {
+  const ScanStatus fields = checkFields(scan);
+  if (fields != ScanStatus::kOk)
+    return fields;
+  const double max_hit = std::min(options.max_range, scan.range_max);
+  const bool clears = options.no_return_clear_range > 0.0;
+  for (const float r : scan.ranges) {
+    const bool no_return = (std::isinf(r) && r > 0) || (std::isfinite(r) && r > scan.range_max);
+    if (no_return) {
+      if (clears)
+        return ScanStatus::kOk;
+    } else if (std::isfinite(r) && r >= scan.range_min && (r <= max_hit || clears)) {
+      return ScanStatus::kOk;
+    }
+  }
+  return ScanStatus::kNoValidBeam;
+}
+
+ScanStatus convertScan(const LaserScan& scan, const LaserMount& mount, const ScanOptions& options,
+                       ScanPoints* out, const Pose2D& sweep_motion) {
+  *out = ScanPoints();
+  const ScanStatus fields = checkFields(scan);
+  if (fields != ScanStatus::kOk)
+    return fields;
+
+  const double max_hit = std::min(options.max_range, scan.range_max);
   const double clear = options.no_return_clear_range;
   const double mirror = mount.upside_down ? -1.0 : 1.0;
   ScanPoints pts;

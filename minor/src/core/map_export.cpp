@@ -6,6 +6,8 @@
 #include <cstring>
 #include <fstream>
 
+#include "minor/atomic_file.h"
+
 namespace minor {
 
 DenseMap exportGrid(const OccupancyGrid& grid, int margin) {
@@ -93,7 +95,7 @@ void put32(std::vector<uint8_t>* v, uint32_t x) {
     v->push_back(static_cast<uint8_t>(x >> s));
 }
 
-void chunk(std::ofstream& f, const char* type, const std::vector<uint8_t>& data) {
+void chunk(std::ostream& f, const char* type, const std::vector<uint8_t>& data) {
   std::vector<uint8_t> buf;
   put32(&buf, static_cast<uint32_t>(data.size()));
   buf.insert(buf.end(), type, type + 4);
@@ -106,9 +108,10 @@ void chunk(std::ofstream& f, const char* type, const std::vector<uint8_t>& data)
 // every length is known in advance, so nothing but one row is ever held.
 template <typename Row>
 bool writeRgbPng(const std::string& path, int w, int h, Row&& row, std::string* error) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f)
-    return fail(error, "cannot open " + path + " for writing");
+  AtomicFile file(path);
+  if (!file.ok())
+    return fail(error, file.error());
+  std::ostream& f = file.stream();
   const uint8_t sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   f.write(reinterpret_cast<const char*>(sig), 8);
   std::vector<uint8_t> ihdr;
@@ -169,7 +172,18 @@ bool writeRgbPng(const std::string& path, int w, int h, Row&& row, std::string* 
   put32(&crc_bytes, crc);
   f.write(reinterpret_cast<const char*>(crc_bytes.data()), 4);
   chunk(f, "IEND", {});
-  return f.good() ? true : fail(error, "write error on " + path);
+  return file.commit(error);
+}
+
+// A YAML double-quoted scalar: a file name may hold '#', ': ' or quotes.
+std::string yamlQuoted(const std::string& s) {
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\')
+      q += '\\';
+    q += c;
+  }
+  return q + "\"";
 }
 
 }  // namespace
@@ -177,9 +191,10 @@ bool writeRgbPng(const std::string& path, int w, int h, Row&& row, std::string* 
 bool saveMapServerFiles(const DenseMap& map, const std::string& base, const SaveThresholds& t,
                         std::string* error) {
   const std::string pgm = base + ".pgm", yaml = base + ".yaml";
-  std::ofstream f(pgm, std::ios::binary);
-  if (!f)
-    return fail(error, "cannot open " + pgm + " for writing");
+  AtomicFile pgm_file(pgm);
+  if (!pgm_file.ok())
+    return fail(error, pgm_file.error());
+  std::ostream& f = pgm_file.stream();
   f << "P5\n# CREATOR: minor " << map.resolution << " m/pix\n"
     << map.width << " " << map.height << "\n255\n";
   std::vector<char> row(static_cast<size_t>(map.width));
@@ -190,18 +205,15 @@ bool saveMapServerFiles(const DenseMap& map, const std::string& base, const Save
     }
     f.write(row.data(), static_cast<std::streamsize>(row.size()));
   }
-  if (!f.good())
-    return fail(error, "write error on " + pgm);
-  std::ofstream y(yaml);
-  if (!y)
-    return fail(error, "cannot open " + yaml + " for writing");
-  char buf[512];
+  char buf[256];
   std::snprintf(buf, sizeof(buf),
-                "image: %s\nresolution: %.6f\norigin: [%.6f, %.6f, 0.000000]\nnegate: 0\n"
+                "resolution: %.6f\norigin: [%.6f, %.6f, 0.000000]\nnegate: 0\n"
                 "occupied_thresh: 0.65\nfree_thresh: 0.196\n\n",
-                baseName(pgm).c_str(), map.resolution, map.origin_x, map.origin_y);
-  y << buf;
-  return y.good() ? true : fail(error, "write error on " + yaml);
+                map.resolution, map.origin_x, map.origin_y);
+  // The image first, so that the YAML never names a PGM that is not there yet.
+  if (!pgm_file.commit(error))
+    return false;
+  return writeFileAtomically(yaml, "image: " + yamlQuoted(baseName(pgm)) + "\n" + buf, error);
 }
 
 bool savePng(const DenseMap& map, const std::string& path,
@@ -238,9 +250,10 @@ bool savePng(const DenseMap& map, const std::string& path,
 // width*height uint16 cell values (row 0 at origin_y), then width*height bytes of
 // the observed mask (0 or 1).
 bool saveRawGrid(const DenseMap& map, const std::string& path, std::string* error) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f)
-    return fail(error, "cannot open " + path + " for writing");
+  AtomicFile file(path);
+  if (!file.ok())
+    return fail(error, file.error());
+  std::ostream& f = file.stream();
   const int32_t wh[2] = {map.width, map.height};
   const double geo[3] = {map.resolution, map.origin_x, map.origin_y};
   f.write("MINORGRID1", 10);
@@ -250,7 +263,7 @@ bool saveRawGrid(const DenseMap& map, const std::string& path, std::string* erro
           static_cast<std::streamsize>(map.raw.size() * sizeof(uint16_t)));
   f.write(reinterpret_cast<const char*>(map.observed.data()),
           static_cast<std::streamsize>(map.observed.size()));
-  return f.good() ? true : fail(error, "write error on " + path);
+  return file.commit(error);
 }
 
 bool loadRawGrid(const std::string& path, DenseMap* map, std::string* error) {

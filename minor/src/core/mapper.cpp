@@ -1,9 +1,23 @@
 #include "minor/mapper.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
 namespace minor {
+
+namespace {
+
+// Gated scans waiting to be tracked: the best map does not change until the next
+// update, so tracking them early gives the same answer and bounds the memory a
+// robot standing still would otherwise fill.
+constexpr size_t kMaxPendingTracks = 64;
+
+// Slack over the speed limits, for stamps that jitter.
+constexpr double kJumpSlackXy = 0.5;     // m
+constexpr double kJumpSlackTheta = 0.5;  // rad
+
+}  // namespace
 
 Mapper::Mapper(const SlamOptions& options) : filter_(options) {}
 
@@ -12,6 +26,10 @@ void Mapper::reset() {
   last_update_ = UpdateResult();
   map_to_odom_ = Pose2D();
   last_update_odom_.reset();
+  last_raw_odom_.reset();
+  last_stamp_ = 0.0;
+  odom_fix_ = Pose2D();
+  odom_fixed_ = false;
   records_.clear();
   pending_tracks_.clear();
   tracked_.clear();
@@ -21,14 +39,40 @@ Mapper::Outcome Mapper::addScan(ScanInput scan) {
   const SlamOptions& o = filter_.options();
   if (!o.use_odom)
     scan.odom.reset();
+  const std::optional<Pose2D> raw_odom = scan.odom;
+  if (raw_odom) {
+    if (last_raw_odom_) {
+      const Pose2D d = last_raw_odom_->between(*raw_odom);
+      const double dt = std::max(0.0, scan.stamp - last_stamp_);
+      if (std::hypot(d.x, d.y) > o.max_odom_speed * dt + kJumpSlackXy ||
+          std::abs(d.theta) > o.max_odom_turn_rate * dt + kJumpSlackTheta) {
+        // Take the robot to have stood still over the jump (and track what waits
+        // under the odometry it was gated with).
+        flushTracking();
+        odom_fix_ = odom_fix_.compose(*last_raw_odom_).compose(raw_odom->inverse());
+        odom_fixed_ = true;
+        last_jump_ = d;
+        last_raw_odom_ = raw_odom;
+        last_stamp_ = scan.stamp;
+        return Outcome::kOdomJump;
+      }
+    }
+    last_raw_odom_ = raw_odom;
+    if (odom_fixed_)
+      scan.odom = odom_fix_.compose(*raw_odom);
+  }
+  last_stamp_ = scan.stamp;
   if (scan.odom && last_update_odom_ && filter_.initialized()) {
     const Pose2D d = last_update_odom_->between(*scan.odom);
     const bool moved = std::hypot(d.x, d.y) >= o.minimum_travel_distance ||
                        std::abs(d.theta) >= o.minimum_travel_heading;
     if (!moved) {
       records_.push_back({scan.stamp, scan.odom, false});
-      if (o.track_skipped_scans)
+      if (o.track_skipped_scans) {
         pending_tracks_.push_back({scan.stamp, *scan.odom, std::move(scan.points)});
+        if (pending_tracks_.size() >= kMaxPendingTracks)
+          flushTracking();
+      }
       return Outcome::kGated;
     }
   }
@@ -38,8 +82,9 @@ Mapper::Outcome Mapper::addScan(ScanInput scan) {
   records_.push_back({scan.stamp, scan.odom, true});
   if (scan.odom)
     last_update_odom_ = scan.odom;
+  // tf's odometry is the raw one: map->odom takes the filter's pose to it.
   const Pose2D best = filter_.bestPose();
-  map_to_odom_ = scan.odom ? best.compose(scan.odom->inverse()) : best;
+  map_to_odom_ = raw_odom ? best.compose(raw_odom->inverse()) : best;
   return Outcome::kUpdated;
 }
 
@@ -51,6 +96,10 @@ void Mapper::flushTracking() {
   for (size_t i = 0; i < poses.size(); ++i)
     if (poses[i])
       tracked_.push_back({pending_tracks_[i].stamp, anchor.between(*poses[i])});
+  // map->odom follows the newest tracked scan: tf's (raw) odometry is the
+  // filter's with the jump correction undone.
+  if (poses.back())
+    map_to_odom_ = poses.back()->compose(pending_tracks_.back().odom.inverse()).compose(odom_fix_);
   pending_tracks_.clear();
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "minor/bresenham.h"
+#include "minor/map_update.h"
 #include "minor/occupancy_grid.h"
 
 namespace minor {
@@ -32,6 +33,12 @@ inline int cellOf(double v, double inv) {
   return static_cast<int>(std::floor(v * inv));
 }
 
+// As updateMap does: what lies beyond the mappable area (or is NaN) is left out,
+// so that one wild pose or beam cannot size the map.
+inline bool inside(const Point2D& p) {
+  return std::abs(p.x) <= kMaxMapRadius && std::abs(p.y) <= kMaxMapRadius;
+}
+
 }  // namespace
 
 DenseMap renderMap(const std::vector<PosedScan>& scans, double resolution,
@@ -49,12 +56,16 @@ DenseMap renderMap(const std::vector<PosedScan>& scans, double resolution,
     y1 = std::max(y1, cy);
   };
   for (const PosedScan& s : scans) {
-    if (!s.scan)
+    const Point2D o = s.scan ? s.pose.transform({s.scan->origin_x, s.scan->origin_y}) : Point2D();
+    if (!s.scan || !inside(o))
       continue;
-    grow(s.pose.transform({s.scan->origin_x, s.scan->origin_y}));
+    grow(o);
     for (const auto* v : {&s.scan->hits, &s.scan->clears})
-      for (size_t i = 0; i + 1 < v->size(); i += 2)
-        grow(s.pose.transform({(*v)[i], (*v)[i + 1]}));
+      for (size_t i = 0; i + 1 < v->size(); i += 2) {
+        const Point2D p = s.pose.transform({(*v)[i], (*v)[i + 1]});
+        if (inside(p))
+          grow(p);
+      }
   }
   if (x0 > x1) {
     m.width = m.height = 1;
@@ -84,10 +95,14 @@ DenseMap renderMap(const std::vector<PosedScan>& scans, double resolution,
     if (!s.scan)
       continue;
     const Point2D o = s.pose.transform({s.scan->origin_x, s.scan->origin_y});
+    if (!inside(o))
+      continue;
     const int ox = cellOf(o.x, inv), oy = cellOf(o.y, inv);
     const std::vector<float>& h = s.scan->hits;
     for (size_t i = 0; i + 1 < h.size(); i += 2) {
       const Point2D e = s.pose.transform({h[i], h[i + 1]});
+      if (!inside(e))
+        continue;
       const int ex = cellOf(e.x, inv), ey = cellOf(e.y, inv);
       traceLine(ox, oy, ex, ey, [&](int x, int y, int k, int last) {
         const size_t c = at(x, y);
@@ -100,6 +115,8 @@ DenseMap renderMap(const std::vector<PosedScan>& scans, double resolution,
     const std::vector<float>& f = s.scan->clears;
     for (size_t i = 0; i + 1 < f.size(); i += 2) {
       const Point2D e = s.pose.transform({f[i], f[i + 1]});
+      if (!inside(e))
+        continue;
       traceLine(ox, oy, cellOf(e.x, inv), cellOf(e.y, inv), [&](int x, int y, int, int) {
         bump(visits[at(x, y)]);
         return true;

@@ -1,11 +1,11 @@
 #include "map_files.h"
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
 namespace minor {
-
-namespace {
 
 std::string expandHome(const std::string& path) {
   if (path.size() > 1 && path[0] == '~' && path[1] == '/') {
@@ -16,7 +16,27 @@ std::string expandHome(const std::string& path) {
   return path;
 }
 
-}  // namespace
+std::string formatTrajectoryCsv(const std::vector<StampedPose>& trajectory) {
+  std::string out = "t,x,y,theta\n";
+  char buf[160];
+  for (const StampedPose& p : trajectory) {
+    std::snprintf(buf, sizeof(buf), "%.6f,%.6f,%.6f,%.6f\n", p.stamp, p.pose.x, p.pose.y,
+                  p.pose.theta);
+    out += buf;
+  }
+  return out;
+}
+
+std::string formatTrajectoryTum(const std::vector<StampedPose>& trajectory) {
+  std::string out;
+  char buf[160];
+  for (const StampedPose& p : trajectory) {
+    std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f 0 0 0 %.9f %.9f\n", p.stamp, p.pose.x, p.pose.y,
+                  std::sin(p.pose.theta / 2), std::cos(p.pose.theta / 2));
+    out += buf;
+  }
+  return out;
+}
 
 bool saveRenderedMap(const DenseMap& map, const std::string& base_in,
                      const std::vector<std::pair<double, double>>& trajectory,

@@ -7,8 +7,17 @@
 #include <vector>
 
 #include "minor/map_export.h"
+#include "minor/particle_filter.h"
 
 namespace minor {
+
+/// `~/x` with the home folder spelled out; other paths as they are.
+std::string expandHome(const std::string& path);
+
+/// A trajectory as `t,x,y,theta` lines under a header, and in TUM's format
+/// (`t x y z qx qy qz qw`), as slam_offline and ~save_trajectory write them.
+std::string formatTrajectoryCsv(const std::vector<StampedPose>& trajectory);
+std::string formatTrajectoryTum(const std::vector<StampedPose>& trajectory);
 
 /// Writes base.pgm, base.yaml and base.png (with the trajectory drawn, if given)
 /// of the rendered `map`, and base.minorgrid of TinySLAM's `grid`; creates the

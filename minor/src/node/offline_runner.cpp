@@ -17,6 +17,7 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include "map_files.h"
+#include "minor/atomic_file.h"
 
 namespace minor {
 
@@ -47,44 +48,38 @@ OfflineRunner::~OfflineRunner() = default;
 
 void OfflineRunner::processScan(const sensor_msgs::LaserScan& scan) {
   if (!processor_) {
-    // Bags name their base frame as they like: follow the laser's parent when
-    // the configured base frame is not in the tree.
-    if (!tf_._frameExists(params_.base_frame)) {
-      std::string parent;
-      if (tf_._getParent(scan.header.frame_id, ros::Time(0), parent) && !parent.empty()) {
-        std::cerr << "slam_offline: base_frame '" << params_.base_frame
-                  << "' is not in the bag's tf; using '" << parent
-                  << "', the scan frame's parent\n";
-        params_.base_frame = parent;
-      }
+    std::string note;
+    if (const auto parent =
+            baseFrameFallback(tf_, params_.base_frame, scan.header.frame_id, &note)) {
+      std::cerr << "slam_offline: " << note << "\n";
+      params_.base_frame = *parent;
     }
-    processor_ = std::make_unique<ScanProcessor>(params_);
+    processor_ = std::make_unique<ScanProcessor>(params_, ScanProcessor::TimeJumps::kFromStamps);
   }
   ++counts_.scans;
   const double t = scan.header.stamp.toSec();
   if (counts_.first_stamp < 0)
     counts_.first_stamp = t;
   counts_.last_stamp = t;
-  switch (processor_->process(scan, tf_)) {
+  const ScanCounts before = processor_->counts();
+  const ScanProcessor::Outcome outcome = processor_->process(scan, tf_);
+  const ScanCounts& after = processor_->counts();
+  switch (outcome) {
     case ScanProcessor::Outcome::kProcessed:
-      ++counts_.processed;
       if (processor_->mapper().lastUpdate().resampled)
         ++counts_.resamplings;
       counts_.mutations += static_cast<size_t>(processor_->mapper().lastUpdate().iterations);
       break;
-    case ScanProcessor::Outcome::kRejected:
-      if (++counts_.rejected <= kMessagesPerCause)
-        std::cerr << "slam_offline: " << processor_->message() << "\n";
-      break;
-    case ScanProcessor::Outcome::kNoTransform:
-      if (++counts_.no_tf <= kMessagesPerCause)
-        std::cerr << "slam_offline: " << processor_->message() << "\n";
-      break;
     case ScanProcessor::Outcome::kTimeJump:
       std::cerr << "slam_offline: " << processor_->message() << "\n";
-      counts_.processed = 1;
       break;
     default:
+      // The first few of each kind of trouble, then only the counts in the summary.
+      if ((after.rejected > before.rejected && after.rejected <= kMessagesPerCause) ||
+          (after.no_tf > before.no_tf && after.no_tf <= kMessagesPerCause) ||
+          (after.stale > before.stale && after.stale <= kMessagesPerCause) ||
+          (after.odom_jumps > before.odom_jumps && after.odom_jumps <= kMessagesPerCause))
+        std::cerr << "slam_offline: " << processor_->message() << "\n";
       break;
   }
 }
@@ -160,7 +155,8 @@ bool OfflineRunner::play(const std::vector<std::string>& bags, const std::string
 
 bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summary_text,
                                  std::string* error) {
-  std::filesystem::create_directories(out_dir);
+  if (!prepareOutputFolder(out_dir, error))
+    return false;
   Mapper& mapper = processor_->mapper();
   const ParticleFilter& pf = mapper.filter();
   const std::vector<StampedPose> traj = mapper.trajectory();
@@ -177,36 +173,49 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
     *error = message;
     return false;
   }
-  {
-    std::ofstream csv(out_dir + "/trajectory.csv"), tum(out_dir + "/trajectory.tum");
-    csv << "t,x,y,theta\n";
-    char buf[256];
-    for (const auto& p : traj) {
-      std::snprintf(buf, sizeof(buf), "%.6f,%.6f,%.6f,%.6f\n", p.stamp, p.pose.x, p.pose.y,
-                    p.pose.theta);
-      csv << buf;
-      std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f 0 0 0 %.9f %.9f\n", p.stamp, p.pose.x,
-                    p.pose.y, std::sin(p.pose.theta / 2), std::cos(p.pose.theta / 2));
-      tum << buf;
-    }
-  }
+  if (!writeFileAtomically(out_dir + "/trajectory.csv", formatTrajectoryCsv(traj), error) ||
+      !writeFileAtomically(out_dir + "/trajectory.tum", formatTrajectoryTum(traj), error))
+    return false;
   const OfflineCounts& c = counts_;
+  const ScanCounts& sc = processor_->counts();
   const double duration = c.last_stamp - c.first_stamp;
   const double wall = std::max(wall_time_, 1e-9);
+  const size_t updates = pf.scanCount();  // since the last time jump, if any
   char summary[1024];
   std::snprintf(
       summary, sizeof(summary),
       "scans: %zu\nscans_processed: %zu\nscans_rejected: %zu\nscans_without_tf: %zu\n"
+      "scans_stale: %zu\nodometry_jumps: %zu\ntime_jumps: %zu\n"
       "resamplings: %zu\nmutations_per_match: %.0f\nparticles: %d\nwall_time_s: %.3f\nscans_per_s: "
       "%.1f\ndata_duration_s: %.3f\n"
       "real_time_factor: %.1f\npeak_rss_mb: %.1f\n",
-      c.scans, c.processed, c.rejected, c.no_tf, c.resamplings,
+      c.scans, updates, sc.rejected, sc.no_tf, sc.stale, sc.odom_jumps, sc.time_jumps,
+      c.resamplings,
       static_cast<double>(c.mutations) /
-          std::max<double>(1.0, static_cast<double>(c.processed) * params_.slam.particles),
+          std::max<double>(1.0, static_cast<double>(sc.processed) * params_.slam.particles),
       params_.slam.particles, wall_time_, c.scans / wall, duration, duration / wall, peakRssMb());
-  std::ofstream(out_dir + "/summary.yaml") << summary;
-  std::ofstream(out_dir + "/params.yaml") << formatParams(params_);
+  if (!writeFileAtomically(out_dir + "/summary.yaml", summary, error) ||
+      !writeFileAtomically(out_dir + "/params.yaml", formatParams(params_), error))
+    return false;
   *summary_text = std::string(summary) + message + "\n";
+  return true;
+}
+
+bool prepareOutputFolder(const std::string& out_dir, std::string* error) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) {
+    *error = "cannot create the output folder " + out_dir + ": " + ec.message();
+    return false;
+  }
+  // A real write, not a permission check: read-only mounts and full disks too.
+  std::string why;
+  const std::string probe = out_dir + "/.slam_offline_write_test";
+  if (!writeFileAtomically(probe, "ok\n", &why)) {
+    *error = "cannot write into the output folder " + out_dir + ": " + why;
+    return false;
+  }
+  std::filesystem::remove(probe, ec);
   return true;
 }
 

@@ -15,12 +15,9 @@
 
 namespace minor {
 
-/// What a run counted, for the summary.
+/// What a run counted beyond the processor's own counts, for the summary.
 struct OfflineCounts {
-  size_t scans = 0;      // read from the bags
-  size_t processed = 0;  // updated the filter (since the last time jump)
-  size_t rejected = 0;   // malformed
-  size_t no_tf = 0;      // no transform at the stamp
+  size_t scans = 0;  // read from the bags
   size_t resamplings = 0;
   size_t mutations = 0;
   double first_stamp = -1.0, last_stamp = -1.0;  // s
@@ -58,6 +55,9 @@ class OfflineRunner {
   OfflineCounts counts_;
   double wall_time_ = 0.0;
 };
+
+/// Creates `out_dir` and checks that a file can be written into it.
+bool prepareOutputFolder(const std::string& out_dir, std::string* error);
 
 /// The high-water mark of this process's resident memory, MB.
 double peakRssMb();

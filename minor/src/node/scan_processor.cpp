@@ -1,6 +1,7 @@
 #include "scan_processor.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <tf2/exceptions.h>
 
@@ -8,12 +9,58 @@
 
 namespace minor {
 
-ScanProcessor::ScanProcessor(const NodeParams& params)
-    : params_(params), mapper_(params.slam), using_odom_(params.slam.use_odom) {}
+namespace {
+
+// Going back by more than this may be a new run; less is only out of order.
+constexpr double kJumpBack = 1.0;  // s
+// With kFromStamps: this many consecutive scans that went back, in order and
+// close together, are a new run (one stale scan is not).
+constexpr size_t kJumpEvidence = 5;
+constexpr double kHeldMaxGap = 5.0;  // s between consecutive held scans
+
+std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3f", s);
+  return buf;
+}
+
+}  // namespace
+
+std::optional<std::string> baseFrameFallback(const tf2::BufferCore& tf,
+                                             const std::string& base_frame,
+                                             const std::string& scan_frame, std::string* message) {
+  std::string parent;
+  if (tf._frameExists(base_frame) || !tf._getParent(scan_frame, ros::Time(0), parent) ||
+      parent.empty())
+    return std::nullopt;
+  *message = "base_frame '" + base_frame + "' is not in tf; using '" + parent +
+             "', the scan frame's parent";
+  return parent;
+}
+
+bool isAncestor(const tf2::BufferCore& tf, const std::string& ancestor, const std::string& frame) {
+  std::string f = frame;
+  for (int depth = 0; depth < 100; ++depth) {  // tf2 itself refuses deeper trees
+    if (f == ancestor)
+      return true;
+    std::string parent;
+    if (!tf._getParent(f, ros::Time(0), parent) || parent.empty())
+      return false;
+    f = parent;
+  }
+  return false;
+}
+
+ScanProcessor::ScanProcessor(const NodeParams& params, TimeJumps time_jumps)
+    : params_(params),
+      time_jumps_(time_jumps),
+      mapper_(params.slam),
+      using_odom_(params.slam.use_odom) {}
 
 void ScanProcessor::reset() {
   mapper_.reset();
   last_stamp_ = -1.0;
+  held_.clear();
 }
 
 ros::Time ScanProcessor::sweepEnd(const sensor_msgs::LaserScan& scan) {
@@ -41,29 +88,88 @@ Pose2D ScanProcessor::sweepMotion(const sensor_msgs::LaserScan& scan, const tf2:
   }
 }
 
+ScanProcessor::Outcome ScanProcessor::startOver(const sensor_msgs::LaserScan& scan,
+                                                const tf2::BufferCore& tf, double back) {
+  const std::string jump =
+      "time went backwards by " + seconds(back) + " s (bag restarted?); the map was reset";
+  reset();
+  ++counts_.time_jumps;
+  const Outcome after = processInOrder(scan, fromMsg(scan), tf);
+  message_ = after == Outcome::kProcessed ? jump : jump + "; then " + message_;
+  return after == Outcome::kProcessed ? Outcome::kTimeJump : after;
+}
+
 ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan,
                                               const tf2::BufferCore& tf) {
   message_.clear();
   const double stamp = scan.header.stamp.toSec();
-  if (last_stamp_ >= 0.0 && stamp < last_stamp_) {
-    if (stamp < last_stamp_ - 1.0) {
-      // Start over, and with this very scan: it is the first of the new run.
-      const std::string jump = "time went backwards by " + std::to_string(last_stamp_ - stamp) +
-                               " s (bag restarted?); the map was reset";
-      reset();
-      const Outcome after = process(scan, tf);
-      message_ = after == Outcome::kProcessed ? jump : jump + "; then " + message_;
-      return after == Outcome::kProcessed ? Outcome::kTimeJump : after;
+  if (scan.header.stamp.isZero()) {
+    // tf reads a stamp of zero as "the latest": nothing about this scan is known.
+    ++counts_.rejected;
+    message_ = "scan rejected: its stamp is zero";
+    return Outcome::kRejected;
+  }
+  // Malformed is malformed whatever its stamp and whatever the travel gate says.
+  const LaserScan fields = fromMsg(scan);
+  const ScanStatus status = validateScan(fields, params_.slam.scan);
+  if (status != ScanStatus::kOk) {
+    ++counts_.rejected;
+    message_ = std::string("scan rejected: ") + toString(status);
+    return Outcome::kRejected;
+  }
+  if (last_stamp_ < 0.0 || stamp > last_stamp_) {
+    if (!held_.empty()) {
+      // The scans held as evidence of a jump were stale ones after all.
+      counts_.stale += held_.size();
+      held_.clear();
     }
-    message_ = "scan older than the last processed one; dropped";
-    return Outcome::kOutOfOrder;
+    return processInOrder(scan, fields, tf);
   }
 
+  const double back = last_stamp_ - stamp;
+  if (back > kJumpBack && time_jumps_ == TimeJumps::kFromClock && clock_jumped_) {
+    clock_jumped_ = false;
+    return startOver(scan, tf, back);
+  }
+  if (back > kJumpBack && time_jumps_ == TimeJumps::kFromStamps) {
+    const bool follows = !held_.empty() && stamp > held_.back().header.stamp.toSec() &&
+                         stamp - held_.back().header.stamp.toSec() <= kHeldMaxGap;
+    if (!held_.empty() && !follows) {
+      counts_.stale += held_.size();
+      held_.clear();
+    }
+    held_.push_back(scan);
+    if (held_.size() < kJumpEvidence) {
+      message_ = "scan stamped " + seconds(back) + " s before the last processed one; held";
+      return Outcome::kHeld;
+    }
+    // A new run: start over with the scans held, in order.
+    std::deque<sensor_msgs::LaserScan> run;
+    run.swap(held_);
+    const double first_back = last_stamp_ - run.front().header.stamp.toSec();
+    startOver(run.front(), tf, first_back);
+    const std::string jump_message = message_;
+    for (size_t i = 1; i < run.size(); ++i)
+      processInOrder(run[i], fromMsg(run[i]), tf);
+    message_ = jump_message;
+    return Outcome::kTimeJump;
+  }
+  ++counts_.stale;
+  message_ = "scan stamped " + seconds(back) +
+             " s before the last processed one; dropped (a stale scan does not reset the map)";
+  return Outcome::kStale;
+}
+
+ScanProcessor::Outcome ScanProcessor::processInOrder(const sensor_msgs::LaserScan& scan,
+                                                     const LaserScan& fields,
+                                                     const tf2::BufferCore& tf) {
   const ros::Time t = scan.header.stamp;
+  const double stamp = t.toSec();
   geometry_msgs::TransformStamped base_to_laser;
   try {
     base_to_laser = tf.lookupTransform(params_.base_frame, scan.header.frame_id, t);
   } catch (const tf2::TransformException& e) {
+    ++counts_.no_tf;
     message_ = "no transform from " + params_.base_frame + " to scan frame '" +
                scan.header.frame_id + "': " + e.what();
     return Outcome::kNoTransform;
@@ -76,26 +182,48 @@ ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan
           tf.lookupTransform(params_.odom_frame, params_.base_frame, t).transform);
       using_odom_ = true;
     } catch (const tf2::TransformException& e) {
-      if (tf._frameExists(params_.odom_frame)) {
+      // No odometry at all (odom not above the base in the tree; the frame may
+      // exist only as our own map->odom): map on scans alone.
+      if (isAncestor(tf, params_.odom_frame, params_.base_frame)) {
+        ++counts_.no_tf;
         message_ = "no transform from " + params_.odom_frame + " to " + params_.base_frame +
                    " at the scan stamp: " + e.what();
         return Outcome::kNoTransform;
       }
-      using_odom_ = false;  // no odometry at all: map on scans alone
+      using_odom_ = false;
     }
   }
 
   ScanInput input{stamp, {}, odom};
   const ScanStatus status =
-      convertScan(fromMsg(scan), mountFromTransform(base_to_laser.transform), params_.slam.scan,
+      convertScan(fields, mountFromTransform(base_to_laser.transform), params_.slam.scan,
                   &input.points, sweepMotion(scan, tf, odom));
   if (status != ScanStatus::kOk) {
+    ++counts_.rejected;
     message_ = std::string("scan rejected: ") + toString(status);
     return Outcome::kRejected;
   }
   last_stamp_ = stamp;
-  return mapper_.addScan(std::move(input)) == Mapper::Outcome::kUpdated ? Outcome::kProcessed
-                                                                        : Outcome::kSkipped;
+  switch (mapper_.addScan(std::move(input))) {
+    case Mapper::Outcome::kUpdated:
+      ++counts_.processed;
+      return Outcome::kProcessed;
+    case Mapper::Outcome::kGated:
+      ++counts_.gated;
+      return Outcome::kSkipped;
+    case Mapper::Outcome::kOdomJump: {
+      ++counts_.odom_jumps;
+      const Pose2D j = mapper_.lastOdomJump();
+      char buf[160];
+      std::snprintf(buf, sizeof(buf),
+                    "odometry jumped %.2f m and %.2f rad since the last scan; scan dropped and "
+                    "odometry re-anchored",
+                    std::hypot(j.x, j.y), std::abs(j.theta));
+      message_ = buf;
+      return Outcome::kOdomJump;
+    }
+  }
+  return Outcome::kProcessed;
 }
 
 }  // namespace minor

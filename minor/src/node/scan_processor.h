@@ -1,8 +1,9 @@
 // Turns LaserScan messages plus tf into the mapper's input: every scan is
-// converted here, once. Shared by the live node and the offline runner so that
-// both behave identically.
+// validated and converted here, once. Shared by the live node and the offline
+// runner so that both behave identically.
 #pragma once
 
+#include <deque>
 #include <optional>
 #include <string>
 
@@ -14,6 +15,17 @@
 
 namespace minor {
 
+/// What happened to the scans given to the processor, by cause.
+struct ScanCounts {
+  size_t processed = 0;   // updated the filter
+  size_t gated = 0;       // too little travel since the last update
+  size_t rejected = 0;    // malformed
+  size_t no_tf = 0;       // no transform at the stamp
+  size_t stale = 0;       // older than the last processed scan, dropped
+  size_t odom_jumps = 0;  // implausible odometry, dropped
+  size_t time_jumps = 0;  // resets because time went back
+};
+
 class ScanProcessor {
  public:
   enum class Outcome {
@@ -21,23 +33,37 @@ class ScanProcessor {
     kSkipped,      // too little travel since the last update
     kRejected,     // malformed scan; see message()
     kNoTransform,  // base->laser (or odom->base) unknown at the stamp
-    kTimeJump,     // the clock went backwards: the filter was reset, then given this scan
-    kOutOfOrder,   // older than the last processed scan, dropped
+    kTimeJump,     // time went back: the map was reset, then given this scan
+    kStale,        // older than the last processed scan: dropped
+    kHeld,         // older, and held as possible evidence that time went back
+    kOdomJump,     // odometry moved implausibly far: dropped, odometry re-anchored
   };
 
-  explicit ScanProcessor(const NodeParams& params);
+  /// How the processor learns that time went back (a bag played again).
+  enum class TimeJumps {
+    kFromClock,   // only when told (noteClockJump): the live node watches ROS time
+    kFromStamps,  // several consecutive scans older than the last: a bag's stamps
+  };
+
+  ScanProcessor(const NodeParams& params, TimeJumps time_jumps);
 
   Outcome process(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf);
 
+  /// The ROS clock went back: the next scan older than the last one starts a new map.
+  void noteClockJump() { clock_jumped_ = true; }
+
   /// Why the last scan was not processed, for the caller's (rate-limited) log.
   const std::string& message() const { return message_; }
+  const ScanCounts& counts() const { return counts_; }
 
   Mapper& mapper() { return mapper_; }
   const Mapper& mapper() const { return mapper_; }
   const ParticleFilter& filter() const { return mapper_.filter(); }
   const NodeParams& params() const { return params_; }
+  /// The base frame chosen when the configured one is not in tf (see baseFrameFallback).
+  void setBaseFrame(const std::string& frame) { params_.base_frame = frame; }
 
-  /// True while odometry is in use (use_odom and the odom frame exists).
+  /// True while odometry is in use (use_odom and odom is an ancestor of the base).
   bool usingOdom() const { return using_odom_; }
   /// map->odom from the best particle (map->base when no odometry is used).
   Pose2D mapToOdom() const { return mapper_.mapToOdom(); }
@@ -48,14 +74,30 @@ class ScanProcessor {
   static ros::Time sweepEnd(const sensor_msgs::LaserScan& scan);
 
  private:
+  Outcome processInOrder(const sensor_msgs::LaserScan& scan, const LaserScan& fields,
+                         const tf2::BufferCore& tf);
+  Outcome startOver(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf, double back);
   Pose2D sweepMotion(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf,
                      const std::optional<Pose2D>& odom) const;
 
   NodeParams params_;
+  TimeJumps time_jumps_;
   Mapper mapper_;
   double last_stamp_ = -1.0;
   bool using_odom_ = false;
+  bool clock_jumped_ = false;
+  std::deque<sensor_msgs::LaserScan> held_;  // kFromStamps: the scans that went back
   std::string message_;
+  ScanCounts counts_;
 };
+
+/// When `base_frame` is not in tf but the laser's frame has a parent, that
+/// parent, and a message saying so (bags name their base frame as they like).
+std::optional<std::string> baseFrameFallback(const tf2::BufferCore& tf,
+                                             const std::string& base_frame,
+                                             const std::string& scan_frame, std::string* message);
+
+/// True when `ancestor` is `frame` or above it in the tf tree.
+bool isAncestor(const tf2::BufferCore& tf, const std::string& ancestor, const std::string& frame);
 
 }  // namespace minor

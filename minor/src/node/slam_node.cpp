@@ -1,5 +1,7 @@
 #include "slam_node.h"
 
+#include <fstream>
+
 #include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -7,17 +9,32 @@
 #include <nav_msgs/Path.h>
 
 #include "map_files.h"
+#include "minor/atomic_file.h"
 #include "msg_conversion.h"
 
 namespace minor {
 
 namespace {
 
-// Tracked scans only refine slam_offline's trajectory file; live, they would
-// cost time on every update and change nothing published.
-NodeParams liveParams(NodeParams params) {
-  params.slam.track_skipped_scans = false;
-  return params;
+// Frames and clocks take a moment to appear when everything starts at once;
+// complain only when they are still missing after this long.
+constexpr double kStartupGrace = 3.0;  // s (wall)
+// The ROS clock going back by more than this is a new run (a bag played again).
+constexpr double kClockJumpBack = 1.0;  // s
+// The subscriber's own queue: deep, because its callback only hands scans on.
+constexpr uint32_t kSubscriberQueue = 100;
+// How long the processing thread waits for odometry at a sweep's end (deskew).
+constexpr double kSweepTfWait = 0.2;  // s
+
+const char* reasonText(tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+  switch (reason) {
+    case tf2_ros::filter_failure_reasons::OutTheBack:
+      return "the scan is older than the tf buffer";
+    case tf2_ros::filter_failure_reasons::EmptyFrameID:
+      return "the scan has no frame_id";
+    default:
+      return "its transforms did not arrive in time";
+  }
 }
 
 }  // namespace
@@ -28,55 +45,63 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
       params_(params),
       tf_buffer_(ros::Duration(30.0)),
       tf_listener_(tf_buffer_),
-      processor_(liveParams(params)) {
+      processor_(params, ScanProcessor::TimeJumps::kFromClock) {
   render_options_ = renderOptions(params_);
-  map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
-  metadata_pub_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
-  particles_pub_ = nh_.advertise<geometry_msgs::PoseArray>("particles", 1);
-  pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", 1);
-  trajectory_pub_ = nh_.advertise<nav_msgs::Path>("trajectory", 1, true);
+  with_odom_ = params_.slam.use_odom;
 
-  dynamic_map_srv_ = nh_.advertiseService("dynamic_map", &SlamNode::dynamicMap, this);
-  save_srv_ = pnh_.advertiseService("save_map", &SlamNode::saveMapService, this);
-  reset_srv_ = pnh_.advertiseService("reset", &SlamNode::resetService, this);
-  pause_srv_ = pnh_.advertiseService("pause", &SlamNode::pauseService, this);
-
-  // A queue of a few scans in the filter: tf may lag a little behind the laser.
+  // Receive: the subscriber and the message filter on their own queue.
+  ros::NodeHandle receive_nh(nh_);
+  receive_nh.setCallbackQueue(&receive_queue_);
   scan_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(
-      tf_buffer_, params_.base_frame, 20, nh_);
-  // Scans pass through a plain subscriber first, so that a scan in a frame tf has
-  // never heard of is reported at once instead of waiting in the filter's queue.
-  scan_sub_ = nh_.subscribe<sensor_msgs::LaserScan>(
-      "scan", 5, [this](const sensor_msgs::LaserScan::ConstPtr& scan) {
-        if (!tf_buffer_._frameExists(scan->header.frame_id))
-          ROS_WARN_THROTTLE(5.0, "minor: scan frame '%s' is unknown to tf (no transform to %s)",
-                            scan->header.frame_id.c_str(), params_.base_frame.c_str());
-        scan_filter_->add(scan);
-      });
+      tf_buffer_, params_.base_frame, 50, receive_nh);
   scan_filter_->registerCallback(
-      [this](const sensor_msgs::LaserScan::ConstPtr& scan) { scanCallback(scan); });
+      [this](const sensor_msgs::LaserScan::ConstPtr& scan) { onScanWithTf(scan); });
   scan_filter_->registerFailureCallback(
       [this](const sensor_msgs::LaserScan::ConstPtr& scan,
-             tf2_ros::filter_failure_reasons::FilterFailureReason) {
-        ROS_WARN_THROTTLE(5.0, "minor: no tf for scan frame '%s' in %s%s at %.3f; scan dropped",
-                          scan->header.frame_id.c_str(), params_.base_frame.c_str(),
-                          odom_filter_active_ ? (" and " + params_.odom_frame).c_str() : "",
-                          scan->header.stamp.toSec());
+             tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+        onTfFailure(scan, reason);
       });
-  resetTargetFrames(params_.slam.use_odom);
-  if (params_.slam.use_odom)
-    odom_check_timer_ = nh_.createTimer(ros::Duration(2.0), &SlamNode::checkOdomFrame, this);
+  setTargetFrames(params_.base_frame, params_.slam.use_odom);
+  // Scans pass through a plain subscriber first, to count them, to notice a
+  // frame tf has never heard of, and to fall back to the laser's parent frame.
+  scan_sub_ = receive_nh.subscribe<sensor_msgs::LaserScan>(
+      "scan", kSubscriberQueue,
+      [this](const sensor_msgs::LaserScan::ConstPtr& scan) { onScan(scan); });
 
+  // Render: the map timer and the services that render or write files.
+  ros::NodeHandle render_nh(nh_), render_pnh(pnh_);
+  render_nh.setCallbackQueue(&render_queue_);
+  render_pnh.setCallbackQueue(&render_queue_);
+  map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+  metadata_pub_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
+  trajectory_pub_ = nh_.advertise<nav_msgs::Path>("trajectory", 1, true);
+  map_timer_ = render_nh.createTimer(ros::Duration(params_.map_update_interval),
+                                     &SlamNode::onMapTimer, this);
+  dynamic_map_srv_ = render_nh.advertiseService("dynamic_map", &SlamNode::dynamicMap, this);
+  save_srv_ = render_pnh.advertiseService("save_map", &SlamNode::saveMapService, this);
+  save_trajectory_srv_ =
+      render_pnh.advertiseService("save_trajectory", &SlamNode::saveTrajectoryService, this);
+
+  // Main queue: small, quick work only.
+  particles_pub_ = nh_.advertise<geometry_msgs::PoseArray>("particles", 1);
+  pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", 1);
+  reset_srv_ = pnh_.advertiseService("reset", &SlamNode::resetService, this);
+  pause_srv_ = pnh_.advertiseService("pause", &SlamNode::pauseService, this);
   tf_timer_ = nh_.createTimer(ros::Duration(params_.transform_publish_period),
                               &SlamNode::publishTransform, this);
-  map_timer_ =
-      nh_.createTimer(ros::Duration(params_.map_update_interval), &SlamNode::publishMap, this);
-
+  if (params_.slam.use_odom)
+    odom_check_timer_ = nh_.createTimer(ros::Duration(2.0), &SlamNode::checkOdomFrame, this);
+  // Wall time: diagnostics and the clock watchdog must run when /clock does not.
+  wall_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &SlamNode::onWallTick, this);
   diagnostics_.setHardwareID("none");
   diagnostics_.add("PF-TinySLAM", this, &SlamNode::diagnose);
-  rate_window_start_ = ros::WallTime::now();
+  start_wall_ = rate_window_start_ = ros::WallTime::now();
 
-  worker_ = std::thread([this] { workerLoop(); });
+  worker_ = std::thread([this] { processLoop(); });
+  receive_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &receive_queue_);
+  render_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &render_queue_);
+  receive_spinner_->start();
+  render_spinner_->start();
   ROS_INFO("minor: PF-TinySLAM with %d particles, %.3f m cells; frames %s -> %s -> %s%s",
            params_.slam.particles, params_.slam.resolution, params_.map_frame.c_str(),
            params_.odom_frame.c_str(), params_.base_frame.c_str(),
@@ -84,6 +109,7 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
 }
 
 SlamNode::~SlamNode() {
+  receive_spinner_->stop();
   {
     std::lock_guard<std::mutex> lock(queue_mutex_);
     stop_ = true;
@@ -91,6 +117,7 @@ SlamNode::~SlamNode() {
   queue_cv_.notify_all();
   if (worker_.joinable())
     worker_.join();
+  render_spinner_->stop();
   if (params_.save_map_on_exit) {
     std::string message;
     if (saveMap(&message))
@@ -100,43 +127,90 @@ SlamNode::~SlamNode() {
   }
 }
 
-void SlamNode::resetTargetFrames(bool with_odom) {
-  std::vector<std::string> frames = {params_.base_frame};
+// --- receive thread ---
+
+void SlamNode::setTargetFrames(const std::string& base, bool with_odom) {
+  std::vector<std::string> frames = {base};
   if (with_odom)
     frames.push_back(params_.odom_frame);
   scan_filter_->setTargetFrames(frames);
-  odom_filter_active_ = with_odom;
+  filter_base_frame_ = base;
+  filter_with_odom_ = with_odom;
 }
 
-void SlamNode::checkOdomFrame(const ros::TimerEvent&) {
-  // With no odom frame at all, waiting for it would drop every scan: map on scans
-  // alone until it appears.
-  const bool exists = tf_buffer_._frameExists(params_.odom_frame);
-  if (odom_filter_active_ && !exists) {
-    ROS_WARN("minor: frame '%s' does not exist; mapping without odometry until it appears",
-             params_.odom_frame.c_str());
-    resetTargetFrames(false);
-  } else if (!odom_filter_active_ && exists) {
-    ROS_INFO("minor: frame '%s' appeared; using odometry", params_.odom_frame.c_str());
-    resetTargetFrames(true);
+void SlamNode::onScan(const sensor_msgs::LaserScan::ConstPtr& scan) {
+  {
+    std::lock_guard<std::mutex> lock(receive_mutex_);
+    ++scans_received_;
+    ++rate_window_count_;
+    const uint32_t seq = scan->header.seq;
+    // A gap in the sequence numbers is scans lost before they reached us.
+    if (have_seq_ && seq > last_seq_ + 1 && seq - last_seq_ < 1000000)
+      drops_.lost_upstream += seq - last_seq_ - 1;
+    have_seq_ = seq != 0;
+    last_seq_ = seq;
+    if (first_scan_wall_.isZero())
+      first_scan_wall_ = ros::WallTime::now();
+    const bool grace_over = (ros::WallTime::now() - first_scan_wall_).toSec() > kStartupGrace;
+    if (!tf_buffer_._frameExists(scan->header.frame_id)) {
+      if (grace_over)
+        ROS_WARN_THROTTLE(5.0, "minor: scan frame '%s' is unknown to tf (no transform to %s)",
+                          scan->header.frame_id.c_str(), filter_base_frame_.c_str());
+    } else if (!base_fallback_checked_ && grace_over) {
+      // The configured base frame has had its chance: follow the laser's parent.
+      base_fallback_checked_ = true;
+      std::string note;
+      if (const auto parent =
+              baseFrameFallback(tf_buffer_, filter_base_frame_, scan->header.frame_id, &note)) {
+        ROS_WARN("minor: %s", note.c_str());
+        {
+          std::lock_guard<std::mutex> state(state_mutex_);
+          processor_.setBaseFrame(*parent);
+        }
+        setTargetFrames(*parent, filter_with_odom_);
+      }
+    }
   }
+  scan_filter_->add(scan);  // its callbacks come back through the receive queue
 }
 
-void SlamNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan) {
+void SlamNode::onTfFailure(const sensor_msgs::LaserScan::ConstPtr& scan,
+                           tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+  std::lock_guard<std::mutex> lock(receive_mutex_);
+  ++drops_.tf_wait;
+  ROS_WARN_THROTTLE(5.0, "minor: scan at %.3f in frame '%s' dropped: %s (waiting for %s%s%s)",
+                    scan->header.stamp.toSec(), scan->header.frame_id.c_str(), reasonText(reason),
+                    filter_base_frame_.c_str(), filter_with_odom_ ? " and " : "",
+                    filter_with_odom_ ? params_.odom_frame.c_str() : "");
+}
+
+void SlamNode::onScanWithTf(const sensor_msgs::LaserScan::ConstPtr& scan) {
+  if (paused_) {
+    std::lock_guard<std::mutex> lock(receive_mutex_);
+    ++drops_.paused;
+    return;
+  }
   std::lock_guard<std::mutex> lock(queue_mutex_);
-  ++scans_in_;
-  ++rate_window_count_;
-  queue_.push_back(scan);
+  // Oldest stamp first: the message filter may release held scans out of order.
+  auto at = queue_.end();
+  while (at != queue_.begin() && (*std::prev(at))->header.stamp > scan->header.stamp)
+    --at;
+  queue_.insert(at, scan);
   while (queue_.size() > static_cast<size_t>(params_.scan_queue_size)) {
-    queue_.pop_front();  // falling behind: the oldest scan is the least useful
-    ++scans_dropped_;
-    ROS_WARN_THROTTLE(10.0, "minor: processing is slower than the scan rate; dropped %zu scans",
-                      scans_dropped_);
+    queue_.pop_front();
+    std::lock_guard<std::mutex> rlock(receive_mutex_);
+    ++drops_.queue_full;
+    ROS_WARN_THROTTLE(10.0,
+                      "minor: %zu scans dropped: processing fell behind and the queue of "
+                      "scan_queue_size %d scans was full",
+                      drops_.queue_full, params_.scan_queue_size);
   }
   queue_cv_.notify_one();
 }
 
-void SlamNode::workerLoop() {
+// --- processing thread ---
+
+void SlamNode::processLoop() {
   for (;;) {
     sensor_msgs::LaserScan::ConstPtr scan;
     {
@@ -147,19 +221,32 @@ void SlamNode::workerLoop() {
       scan = queue_.front();
       queue_.pop_front();
     }
-    if (!paused_)
-      handleScan(*scan);
+    handleScan(*scan);
   }
 }
 
 void SlamNode::handleScan(const sensor_msgs::LaserScan& scan) {
+  // Deskewing needs odometry at the end of the sweep, which may trail the stamp.
+  const ros::Time end = ScanProcessor::sweepEnd(scan);
+  std::string base;
+  bool with_odom;
+  {
+    std::lock_guard<std::mutex> lock(receive_mutex_);
+    base = filter_base_frame_;
+    with_odom = filter_with_odom_;
+  }
+  if (end != scan.header.stamp && with_odom)
+    tf_buffer_.canTransform(params_.odom_frame, base, end, ros::Duration(kSweepTfWait));
   const ros::WallTime start = ros::WallTime::now();
-  std::lock_guard<std::mutex> lock(filter_mutex_);
+  std::lock_guard<std::mutex> lock(state_mutex_);
   const ScanProcessor::Outcome outcome = processor_.process(scan, tf_buffer_);
   switch (outcome) {
-    case ScanProcessor::Outcome::kProcessed: {
+    case ScanProcessor::Outcome::kProcessed:
+    case ScanProcessor::Outcome::kTimeJump: {
+      if (outcome == ScanProcessor::Outcome::kTimeJump)
+        ROS_WARN("minor: %s", processor_.message().c_str());
       const double dt = (ros::WallTime::now() - start).toSec();
-      ++scans_processed_;
+      ++proc_count_;
       proc_time_sum_ += dt;
       proc_time_max_ = std::max(proc_time_max_, dt);
       map_changed_ = true;
@@ -167,24 +254,31 @@ void SlamNode::handleScan(const sensor_msgs::LaserScan& scan) {
       break;
     }
     case ScanProcessor::Outcome::kSkipped:
-      ++scans_skipped_;
-      break;
-    case ScanProcessor::Outcome::kTimeJump:
-      ROS_WARN("minor: %s", processor_.message().c_str());
-      map_changed_ = true;
-      publishCloud(scan.header.stamp);
+      // Between updates the scan is placed on the best map now, so that
+      // map->odom follows every scan.
+      processor_.mapper().flushTracking();
       break;
     case ScanProcessor::Outcome::kRejected:
-      ++scans_rejected_;
       ROS_WARN_THROTTLE(5.0, "minor: %s (frame '%s', %zu ranges); skipped",
                         processor_.message().c_str(), scan.header.frame_id.c_str(),
                         scan.ranges.size());
       break;
+    case ScanProcessor::Outcome::kOdomJump:
     case ScanProcessor::Outcome::kNoTransform:
-    case ScanProcessor::Outcome::kOutOfOrder:
-      ++scans_rejected_;
+    case ScanProcessor::Outcome::kStale:
+    case ScanProcessor::Outcome::kHeld:
       ROS_WARN_THROTTLE(5.0, "minor: %s", processor_.message().c_str());
       break;
+  }
+  if (outcome == ScanProcessor::Outcome::kProcessed ||
+      outcome == ScanProcessor::Outcome::kTimeJump || outcome == ScanProcessor::Outcome::kSkipped) {
+    {
+      std::lock_guard<std::mutex> pose(pose_mutex_);
+      map_to_odom_ = processor_.mapToOdom();
+      with_odom_ = processor_.usingOdom();
+    }
+    // From the scan's stamp to the moment map->odom accounts for it.
+    latency_.add((ros::Time::now() - scan.header.stamp).toSec());
   }
 }
 
@@ -206,45 +300,18 @@ void SlamNode::publishCloud(const ros::Time& stamp) {
     for (int k = 0; k < 3; ++k)
       pose.pose.covariance[idx[r] * 6 + idx[k]] = c[r * 3 + k];
   pose_pub_.publish(pose);
-
-  if (trajectory_pub_.getNumSubscribers() > 0) {
-    nav_msgs::Path path;
-    path.header = cloud.header;
-    for (const StampedPose& sp : pf.bestTrajectory()) {
-      geometry_msgs::PoseStamped ps;
-      ps.header.frame_id = params_.map_frame;
-      ps.header.stamp.fromSec(sp.stamp);
-      ps.pose = toPose(sp.pose);
-      path.poses.push_back(ps);
-    }
-    trajectory_pub_.publish(path);
-  }
 }
 
-void SlamNode::publishTransform(const ros::TimerEvent&) {
-  geometry_msgs::TransformStamped t;
-  bool with_odom;
-  {
-    std::lock_guard<std::mutex> lock(filter_mutex_);
-    t.transform = toTransform(processor_.mapToOdom());
-    with_odom = processor_.usingOdom();
-  }
-  // Future-dated, as amcl does, so that consumers looking up "now" never starve.
-  t.header.stamp = ros::Time::now() + ros::Duration(params_.transform_tolerance);
-  t.header.frame_id = params_.map_frame;
-  t.child_frame_id = with_odom ? params_.odom_frame : params_.base_frame;
-  tf_broadcaster_.sendTransform(t);
-  diagnostics_.update();
-}
+// --- render thread ---
 
-bool SlamNode::exportMap(nav_msgs::OccupancyGrid* map) {
+bool SlamNode::renderMap(nav_msgs::OccupancyGrid* map) {
   std::vector<PosedScan> scans;
   {
-    std::lock_guard<std::mutex> lock(filter_mutex_);
+    std::lock_guard<std::mutex> lock(state_mutex_);
     scans = processor_.filter().bestScans();
   }
   // Rendered outside the lock: the scans are shared, immutable, and kept alive here.
-  const DenseMap dense = renderMap(scans, params_.slam.resolution, render_options_);
+  const DenseMap dense = minor::renderMap(scans, params_.slam.resolution, render_options_);
   toOccupancyGrid(dense, map);
   map->header.frame_id = params_.map_frame;
   map->header.stamp = ros::Time::now();
@@ -252,17 +319,39 @@ bool SlamNode::exportMap(nav_msgs::OccupancyGrid* map) {
   return true;
 }
 
-void SlamNode::publishMap(const ros::TimerEvent&) {
+void SlamNode::publishTrajectory() {
+  std::vector<StampedPose> history;
   {
-    std::lock_guard<std::mutex> lock(filter_mutex_);
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    history = processor_.filter().bestTrajectory();
+  }
+  nav_msgs::Path path;
+  path.header.frame_id = params_.map_frame;
+  path.header.stamp = ros::Time::now();
+  path.poses.reserve(history.size());
+  for (const StampedPose& sp : history) {
+    geometry_msgs::PoseStamped ps;
+    ps.header.frame_id = params_.map_frame;
+    ps.header.stamp.fromSec(sp.stamp);
+    ps.pose = toPose(sp.pose);
+    path.poses.push_back(ps);
+  }
+  trajectory_pub_.publish(path);
+}
+
+void SlamNode::onMapTimer(const ros::TimerEvent&) {
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
     if (!map_changed_)
       return;
     map_changed_ = false;  // only publication clears it, so dynamic_map never starves /map
   }
   nav_msgs::OccupancyGrid map;
-  exportMap(&map);
+  renderMap(&map);
   map_pub_.publish(map);
   metadata_pub_.publish(map.info);
+  // Latched, and sent whether or not anyone listens now: late subscribers get it.
+  publishTrajectory();
 }
 
 bool SlamNode::saveMap(std::string* message) {
@@ -270,7 +359,7 @@ bool SlamNode::saveMap(std::string* message) {
   DenseMap grid;
   std::vector<std::pair<double, double>> path;
   {
-    std::lock_guard<std::mutex> lock(filter_mutex_);
+    std::lock_guard<std::mutex> lock(state_mutex_);
     if (!processor_.filter().initialized()) {
       *message = "no map yet: no scan has been processed";
       return false;
@@ -280,17 +369,106 @@ bool SlamNode::saveMap(std::string* message) {
   }
   for (const PosedScan& s : scans)
     path.emplace_back(s.pose.x, s.pose.y);
-  return saveMapFiles(renderMap(scans, params_.slam.resolution, render_options_), grid,
+  return saveMapFiles(minor::renderMap(scans, params_.slam.resolution, render_options_), grid,
                       params_.map_file, path, message);
 }
 
+bool SlamNode::saveTrajectory(std::string* message) {
+  std::vector<StampedPose> traj;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    traj = processor_.mapper().trajectory();
+  }
+  if (traj.empty()) {
+    *message = "no trajectory yet: no scan has been processed";
+    return false;
+  }
+  const std::string path = expandHome(params_.map_file) + "_trajectory.csv";
+  if (!writeFileAtomically(path, formatTrajectoryCsv(traj), message))
+    return false;
+  *message = "trajectory of " + std::to_string(traj.size()) + " scans saved to " + path;
+  return true;
+}
+
 bool SlamNode::dynamicMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Response& res) {
-  return exportMap(&res.map);
+  return renderMap(&res.map);
 }
 
 bool SlamNode::saveMapService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-  res.success = saveMap(&res.message);
+  std::string map_message, traj_message;
+  res.success = saveMap(&map_message);
+  // The trajectory goes with the map, so that the two can be scored together.
+  if (res.success && !saveTrajectory(&traj_message))
+    res.success = false;
+  res.message = res.success ? map_message + "; " + traj_message
+                            : (map_message.empty() ? traj_message : map_message);
   return true;
+}
+
+bool SlamNode::saveTrajectoryService(std_srvs::Trigger::Request&,
+                                     std_srvs::Trigger::Response& res) {
+  res.success = saveTrajectory(&res.message);
+  return true;
+}
+
+// --- main thread ---
+
+void SlamNode::publishTransform(const ros::TimerEvent&) {
+  geometry_msgs::TransformStamped t;
+  bool with_odom;
+  std::string base;
+  {
+    std::lock_guard<std::mutex> lock(receive_mutex_);
+    base = filter_base_frame_;
+  }
+  {
+    std::lock_guard<std::mutex> lock(pose_mutex_);
+    t.transform = toTransform(map_to_odom_);
+    with_odom = with_odom_;
+    // Future-dated, as amcl does, so that consumers looking up "now" never starve;
+    // once per stamp, since a coarse simulated clock can fire the timer twice.
+    t.header.stamp = ros::Time::now() + ros::Duration(params_.transform_tolerance);
+    if (t.header.stamp <= last_tf_stamp_)
+      return;
+    last_tf_stamp_ = t.header.stamp;
+  }
+  t.header.frame_id = params_.map_frame;
+  t.child_frame_id = with_odom ? params_.odom_frame : base;
+  tf_broadcaster_.sendTransform(t);
+}
+
+void SlamNode::onWallTick(const ros::WallTimerEvent&) {
+  const ros::Time now = ros::Time::now();
+  if (ros::Time::isSimTime() && now.isZero() &&
+      (ros::WallTime::now() - start_wall_).toSec() > kStartupGrace)
+    ROS_WARN_THROTTLE(10.0,
+                      "minor: use_sim_time is true but no /clock has arrived: nothing is mapped "
+                      "or published until one does (rosbag play --clock, or use_sim_time false)");
+  // The clock went back (a bag played again): the next older scan starts a new map.
+  if (!last_now_.isZero() && now + ros::Duration(kClockJumpBack) < last_now_) {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    processor_.noteClockJump();
+    std::lock_guard<std::mutex> pose(pose_mutex_);
+    last_tf_stamp_ = ros::Time();
+  }
+  last_now_ = now;
+  diagnostics_.force_update();
+}
+
+void SlamNode::checkOdomFrame(const ros::TimerEvent&) {
+  // Odometry exists only if odom is above the base in the tree: our own
+  // map->odom makes the frame exist without any odometry behind it.
+  std::lock_guard<std::mutex> lock(receive_mutex_);
+  const bool connected = isAncestor(tf_buffer_, params_.odom_frame, filter_base_frame_);
+  if (filter_with_odom_ && !connected) {
+    ROS_WARN("minor: no odometry (%s is not above %s in tf); mapping on scans alone until it is",
+             params_.odom_frame.c_str(), filter_base_frame_.c_str());
+    setTargetFrames(filter_base_frame_, false);
+  } else if (!filter_with_odom_ && connected) {
+    ROS_INFO("minor: odometry found (%s -> %s); using it", params_.odom_frame.c_str(),
+             filter_base_frame_.c_str());
+    setTargetFrames(filter_base_frame_, true);
+  }
 }
 
 bool SlamNode::resetService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
@@ -298,9 +476,14 @@ bool SlamNode::resetService(std_srvs::Trigger::Request&, std_srvs::Trigger::Resp
     std::lock_guard<std::mutex> qlock(queue_mutex_);
     queue_.clear();
   }
-  std::lock_guard<std::mutex> lock(filter_mutex_);
+  std::lock_guard<std::mutex> lock(state_mutex_);
   processor_.reset();
+  latency_.clear();
   map_changed_ = true;
+  {
+    std::lock_guard<std::mutex> pose(pose_mutex_);
+    map_to_odom_ = Pose2D();
+  }
   res.success = true;
   res.message = "map and particles reset";
   ROS_INFO("minor: reset");
@@ -316,9 +499,13 @@ bool SlamNode::pauseService(std_srvs::SetBool::Request& req, std_srvs::SetBool::
 }
 
 void SlamNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-  const ros::WallTime now = ros::WallTime::now();
+  NodeDrops drops;
+  size_t received;
   {
-    std::lock_guard<std::mutex> lock(queue_mutex_);
+    std::lock_guard<std::mutex> lock(receive_mutex_);
+    drops = drops_;
+    received = scans_received_;
+    const ros::WallTime now = ros::WallTime::now();
     const double window = (now - rate_window_start_).toSec();
     if (window >= 1.0) {
       scan_rate_ = rate_window_count_ / window;
@@ -326,30 +513,51 @@ void SlamNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
       rate_window_start_ = now;
     }
   }
-  std::lock_guard<std::mutex> lock(filter_mutex_);
+  std::lock_guard<std::mutex> lock(state_mutex_);
   const ParticleFilter& pf = processor_.filter();
+  const ScanCounts& c = processor_.counts();
   size_t tiles = 0;
   for (const Particle& p : pf.particles())
     tiles += p.map.tileCount();
-  if (paused_)
+  const size_t lost = drops.lost_upstream + drops.tf_wait + drops.queue_full + c.rejected +
+                      c.no_tf + c.stale + c.odom_jumps;
+  if (ros::Time::isSimTime() && ros::Time::now().isZero())
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "use_sim_time is set but no /clock");
+  else if (paused_)
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "paused");
-  else if (scans_in_ == 0)
+  else if (received == 0)
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no scans received yet");
-  else if (scans_dropped_ > 0)
+  else if (c.processed == 0)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                 "scans received, none processed (see the counts by cause)");
+  else if (drops.queue_full + drops.lost_upstream > 0)
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "falling behind: scans dropped");
   else
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "mapping");
   stat.add("scan rate in (Hz)", scan_rate_);
-  stat.add("scans received", scans_in_);
-  stat.add("scans processed", scans_processed_);
-  stat.add("scans skipped (travel)", scans_skipped_);
-  stat.add("scans dropped (queue)", scans_dropped_);
-  stat.add("scans rejected", scans_rejected_);
-  stat.add("processing time mean (s)", scans_processed_ ? proc_time_sum_ / scans_processed_ : 0.0);
+  stat.add("scans received", received);
+  stat.add("scans processed (filter updates)", c.processed);
+  stat.add("scans gated (travel)", c.gated);
+  stat.add("scans not processed", lost);
+  stat.add("lost before the node (seq gaps)", drops.lost_upstream);
+  stat.add("dropped waiting for tf", drops.tf_wait);
+  stat.add("dropped, processing queue full", drops.queue_full);
+  stat.add("dropped while paused", drops.paused);
+  stat.add("rejected (malformed)", c.rejected);
+  stat.add("no transform at the stamp", c.no_tf);
+  stat.add("stale (older than the last)", c.stale);
+  stat.add("odometry jumps", c.odom_jumps);
+  stat.add("time jumps (map reset)", c.time_jumps);
+  stat.add("processing time mean (s)", proc_count_ ? proc_time_sum_ / proc_count_ : 0.0);
   stat.add("processing time max (s)", proc_time_max_);
+  stat.add("stamp to tf latency p50 (s)", latency_.quantile(0.5));
+  stat.add("stamp to tf latency p90 (s)", latency_.quantile(0.9));
+  stat.add("stamp to tf latency p99 (s)", latency_.quantile(0.99));
+  stat.add("stamp to tf latency max (s)", latency_.quantile(1.0));
   stat.add("N_eff", pf.neff());
   stat.add("particles", pf.particles().size());
   stat.add("using odometry", processor_.usingOdom());
+  stat.add("base frame", processor_.params().base_frame);
   stat.add("map tiles (all particles)", tiles);
   stat.add("map memory upper bound (MB)", tiles * sizeof(Tile) / 1e6);
 }

@@ -116,16 +116,22 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  minor::OfflineRunner runner(params);
+  // Before the first scan: a long bag must not be lost to a folder we cannot write.
   std::string error;
+  if (!minor::prepareOutputFolder(args.out_dir, &error)) {
+    std::cerr << "slam_offline: " << error << "\n";
+    return 2;
+  }
+  minor::OfflineRunner runner(params);
   if (!runner.play(args.bags, args.scan_topic, &error)) {
     std::cerr << "slam_offline: " << error << "\n";
     return 2;
   }
-  const minor::OfflineCounts& c = runner.counts();
-  if (!runner.processor() || c.processed == 0) {
-    std::cerr << "slam_offline: no scan could be processed (" << c.scans << " read, " << c.no_tf
-              << " without tf, " << c.rejected << " rejected)\n";
+  const minor::ScanProcessor* processor = runner.processor();
+  if (!processor || processor->filter().scanCount() == 0) {
+    const minor::ScanCounts c = processor ? processor->counts() : minor::ScanCounts();
+    std::cerr << "slam_offline: no scan could be processed (" << runner.counts().scans << " read, "
+              << c.no_tf << " without tf, " << c.rejected << " rejected)\n";
     return 3;
   }
   std::string summary;

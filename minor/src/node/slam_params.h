@@ -84,8 +84,8 @@ void visitParams(NodeParams& p, F&& f) {
   f("map_quality", s.map.quality, "", positive(1.0), "blend factor alpha of a hit ray");
   f("no_return_quality", s.map.no_return_quality, "", closed(0.0, 1.0),
     "blend factor of a no-return ray");
-  f("max_range", s.scan.max_range, "m", closed(0.0, 1000.0),
-    "hits beyond this are used as free space only (0: range_max)");
+  f("max_range", s.scan.max_range, "m", positive(1000.0),
+    "hits beyond this (or the laser's range_max) are used as free space only");
   f("no_return_clear_range", s.scan.no_return_clear_range, "m", closed(0.0, 1000.0),
     "length of free space a no-return beam clears (0: none)");
   f("match_point_spacing", s.scan.match_point_spacing, "m", closed(0.0, 10.0),
@@ -115,6 +115,10 @@ void visitParams(NodeParams& p, F&& f) {
     "odometry rotation between filter updates (0: every scan)");
   f("track_skipped_scans", s.track_skipped_scans, "", kAny,
     "slam_offline: match the scans between updates on the best map for the trajectory file");
+  f("max_odom_speed", s.max_odom_speed, "m/s", positive(1000.0),
+    "odometry faster than this between two scans is a fault: the scan is dropped");
+  f("max_odom_turn_rate", s.max_odom_turn_rate, "rad/s", positive(1000.0),
+    "the same for the heading");
   f("occupied_threshold", p.occupied_threshold, "", positive(1.0),
     "published map: occupied where this share of the beams reaching a cell ended in it");
   f("occupied_peak_fraction", p.occupied_peak_fraction, "", closed(0.0, 1.0),

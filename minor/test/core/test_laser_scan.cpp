@@ -5,6 +5,7 @@
 
 #include "minor/laser_scan.h"
 #include "minor/pose2d.h"
+#include "minor/rng.h"
 
 using minor::convertScan;
 using minor::kPi;
@@ -173,4 +174,27 @@ TEST(ConvertScan, BadInputIsRejectedWithAStatus) {
   LaserScan all_bad = makeScan(10, 0.0, 0.1, kNaN);
   EXPECT_EQ(convertScan(all_bad, LaserMount(), ScanOptions(), &pts), ScanStatus::kNoValidBeam);
   EXPECT_TRUE(pts.hits.empty());
+}
+
+// The shell validates a scan before its stamp and the travel gate are looked at;
+// the verdict must be the one the conversion would give, for any scan.
+TEST(LaserScan, ValidationAgreesWithConversion) {
+  minor::Rng rng(42);
+  const float specials[] = {0.0f, kNaN, kInf, -kInf, 0.05f, 3.6f, 150.0f};
+  for (int trial = 0; trial < 3000; ++trial) {
+    LaserScan s = makeScan(1 + static_cast<int>(rng.uniform() * 8), -1.0, 0.1, 1.0f);
+    for (float& r : s.ranges)
+      r = rng.uniform() < 0.5 ? specials[static_cast<int>(rng.uniform() * 7) % 7]
+                              : static_cast<float>(rng.uniform() * 4.0);
+    if (rng.uniform() < 0.1)
+      s.angle_increment = kNaN;
+    if (rng.uniform() < 0.1)
+      s.range_min = 5.0;
+    ScanOptions o;
+    o.no_return_clear_range = rng.uniform() < 0.5 ? 0.0 : 2.0;
+    o.max_range = rng.uniform() < 0.5 ? 100.0 : 2.0;
+    ScanPoints pts;
+    EXPECT_EQ(minor::validateScan(s, o), convertScan(s, LaserMount(), o, &pts))
+        << "trial " << trial;
+  }
 }

@@ -54,7 +54,7 @@ TEST(MapFiles, WritesMapServerFilesPngAndGridIntoANewFolder) {
   EXPECT_EQ(static_cast<unsigned char>(pixels[5]), 205);  // (2, 0): unknown
 
   const std::string yaml = readFile(base + ".yaml");
-  EXPECT_NE(yaml.find("image: map.pgm\n"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("image: \"map.pgm\"\n"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("resolution: 0.050000\n"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("origin: [-1.000000, 0.500000, 0.000000]"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("occupied_thresh: 0.65\nfree_thresh: 0.196\n"), std::string::npos) << yaml;

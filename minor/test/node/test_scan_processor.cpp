@@ -89,7 +89,7 @@ NodeParams testParams() {
 
 TEST(ScanProcessor, UpdatesAfterTravelAndGatesTheScansBetween) {
   Drive d;
-  ScanProcessor proc(testParams());
+  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromStamps);
   // 0.06 m per scan and a 0.2 m gate: every fourth scan updates.
   for (int i = 0; i < 13; ++i) {
     const auto outcome = proc.process(d.scanAt(kDt * i), d.tf);
@@ -110,7 +110,7 @@ TEST(ScanProcessor, UpdatesAfterTravelAndGatesTheScansBetween) {
 // through, with the cause named, and leave the mapper exactly as it was.
 TEST(ScanProcessor, MalformedScansAreRejectedBeforeTheGateAndChangeNothing) {
   Drive d;
-  ScanProcessor proc(testParams());
+  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromStamps);
   for (int i = 0; i <= 8; ++i)
     proc.process(d.scanAt(kDt * i), d.tf);
   const size_t updates = proc.filter().scanCount();
@@ -142,7 +142,7 @@ TEST(ScanProcessor, MalformedScansAreRejectedBeforeTheGateAndChangeNothing) {
 
 TEST(ScanProcessor, AScanInAnUnknownFrameHasNoTransform) {
   Drive d;
-  ScanProcessor proc(testParams());
+  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromStamps);
   sensor_msgs::LaserScan m = d.scanAt(0.0);
   m.header.frame_id = "nowhere";
   EXPECT_EQ(proc.process(m, d.tf), ScanProcessor::Outcome::kNoTransform);
@@ -152,7 +152,7 @@ TEST(ScanProcessor, AScanInAnUnknownFrameHasNoTransform) {
 
 TEST(ScanProcessor, WithoutAnOdomFrameItMapsOnScansAlone) {
   Drive d(false);
-  ScanProcessor proc(testParams());
+  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromStamps);
   for (int i = 0; i < 5; ++i)
     EXPECT_EQ(proc.process(d.scanAt(kDt * i), d.tf), ScanProcessor::Outcome::kProcessed)
         << proc.message();
@@ -166,7 +166,8 @@ TEST(ScanProcessor, AnUpsideDownLaserIsMirroredFromTf) {
   Drive up, down;
   down.tf.setTransform(stamped("base_footprint", "laser", 0.0, Pose2D(0.1, 0.0, 0.0), kPi), "test",
                        true);
-  ScanProcessor a(testParams()), b(testParams());
+  ScanProcessor a(testParams(), ScanProcessor::TimeJumps::kFromStamps),
+      b(testParams(), ScanProcessor::TimeJumps::kFromStamps);
   sensor_msgs::LaserScan m = up.scanAt(0.0);
   ASSERT_EQ(a.process(m, up.tf), ScanProcessor::Outcome::kProcessed);
   // The same ranges read in reverse order by a laser mounted upside down.
@@ -203,7 +204,7 @@ TEST(ScanProcessor, OdometryDeskewsASweep) {
   m.range_max = 10.0f;
   m.time_increment = 0.1f;  // the second beam 0.1 s after the first
   m.ranges = {2.0f, 2.0f};
-  ScanProcessor proc(testParams());
+  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromStamps);
   ASSERT_EQ(proc.process(m, tf), ScanProcessor::Outcome::kProcessed) << proc.message();
   const auto& h = proc.filter().bestScans().front().scan->hits;
   ASSERT_EQ(h.size(), 4u);
@@ -212,12 +213,79 @@ TEST(ScanProcessor, OdometryDeskewsASweep) {
   EXPECT_NEAR(h[3], 2.0 * std::sin(0.2), 1e-4);
 }
 
-TEST(ScanProcessor, AClockJumpBackResetsAndKeepsTheScan) {
+// Issue 13 #2: one stale scan (5 s old, or stamped 0) used to be taken for a
+// clock jump back and wipe the map. It is dropped, whatever the clock policy.
+TEST(ScanProcessor, OneStaleScanDoesNotWipeTheMap) {
+  for (auto policy :
+       {ScanProcessor::TimeJumps::kFromClock, ScanProcessor::TimeJumps::kFromStamps}) {
+    Drive d;
+    ScanProcessor proc(testParams(), policy);
+    for (int i = 0; i <= 40; ++i)
+      proc.process(d.scanAt(kDt * i), d.tf);
+    const size_t updates = proc.filter().scanCount();
+    ASSERT_GT(updates, 5u);
+    sensor_msgs::LaserScan old = d.scanAt(kDt * 40 - 5.0);
+    EXPECT_EQ(proc.process(old, d.tf), policy == ScanProcessor::TimeJumps::kFromStamps
+                                           ? ScanProcessor::Outcome::kHeld
+                                           : ScanProcessor::Outcome::kStale);
+    sensor_msgs::LaserScan zero = d.scanAt(kDt * 41);
+    zero.header.stamp = ros::Time();
+    EXPECT_EQ(proc.process(zero, d.tf), ScanProcessor::Outcome::kRejected);
+    EXPECT_NE(proc.message().find("stamp is zero"), std::string::npos);
+    for (int i = 41; i <= 44; ++i)
+      proc.process(d.scanAt(kDt * i), d.tf);
+    EXPECT_GE(proc.filter().scanCount(), updates);
+    EXPECT_EQ(proc.counts().time_jumps, 0u);
+    EXPECT_EQ(proc.counts().stale, 1u);
+  }
+}
+
+// Issue 13 #3: after a gap in tf, held scans can arrive out of stamp order. Live
+// (time jumps only from the clock) they are dropped as stale, never a reset.
+TEST(ScanProcessor, ScansReleasedOutOfOrderAfterATfGapDoNotReset) {
   Drive d;
-  ScanProcessor proc(testParams());
-  for (int i = 0; i <= 40; i += 4)
+  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromClock);
+  for (int i = 0; i <= 40; ++i)
+    proc.process(d.scanAt(kDt * i), d.tf);
+  proc.process(d.scanAt(kDt * 60), d.tf);  // the newest came out first
+  const size_t updates = proc.filter().scanCount();
+  for (int i = 41; i < 60; ++i)
+    EXPECT_EQ(proc.process(d.scanAt(kDt * i), d.tf), ScanProcessor::Outcome::kStale);
+  EXPECT_EQ(proc.filter().scanCount(), updates);
+  EXPECT_EQ(proc.counts().time_jumps, 0u);
+  EXPECT_EQ(proc.counts().stale, 19u);
+}
+
+// A bag played again (offline) is a new run once five consecutive scans went
+// back, in order; the five are then the new run's first scans.
+TEST(ScanProcessor, ABagPlayedAgainStartsOverWithTheScansThatWentBack) {
+  Drive d;
+  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromStamps);
+  for (int i = 0; i <= 40; ++i)
+    proc.process(d.scanAt(kDt * i), d.tf);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_EQ(proc.process(d.scanAt(kDt * i), d.tf), ScanProcessor::Outcome::kHeld);
+  EXPECT_EQ(proc.process(d.scanAt(kDt * 4), d.tf), ScanProcessor::Outcome::kTimeJump);
+  EXPECT_EQ(proc.counts().time_jumps, 1u);
+  EXPECT_EQ(proc.mapper().trajectory().size(), 5u);
+  EXPECT_EQ(proc.filter().scanCount(), 2u);  // scans 0 and 4 (0.24 m apart) update
+  // Stale scans between good ones never add up to a jump.
+  for (int i = 20; i < 60; ++i) {
+    proc.process(d.scanAt(kDt * i), d.tf);
+    proc.process(d.scanAt(kDt * i - 3.0), d.tf);
+  }
+  EXPECT_EQ(proc.counts().time_jumps, 1u);
+}
+
+// Live, the ROS clock going back (rosbag play -l) is the evidence.
+TEST(ScanProcessor, TheClockGoingBackStartsOver) {
+  Drive d;
+  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromClock);
+  for (int i = 0; i <= 40; ++i)
     proc.process(d.scanAt(kDt * i), d.tf);
   ASSERT_GT(proc.filter().scanCount(), 5u);
+  EXPECT_EQ(proc.process(d.scanAt(0.0), d.tf), ScanProcessor::Outcome::kStale);
+  proc.noteClockJump();
   EXPECT_EQ(proc.process(d.scanAt(0.0), d.tf), ScanProcessor::Outcome::kTimeJump);
   EXPECT_EQ(proc.filter().scanCount(), 1u);
   EXPECT_EQ(proc.mapper().trajectory().size(), 1u);
