@@ -16,11 +16,11 @@ import unittest
 import rospy
 import rostest
 
+from minor import map_io
+from minor.evaluate import align_se2, map_quality
+from minor.trajectory import associate, load_csv
+
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "src"))
-from minor import map_io  # noqa: E402
-from minor.evaluate import align_se2, map_quality  # noqa: E402
-from minor.trajectory import associate, load_csv  # noqa: E402
 
 
 def find_offline():

@@ -8,7 +8,6 @@ malformed scans as rejected (diagnostics) and have warned on /rosout.
 """
 
 import math
-import os
 import sys
 import threading
 import time
@@ -24,8 +23,7 @@ from nav_msgs.msg import OccupancyGrid
 from nav_msgs.srv import GetMap
 from rosgraph_msgs.msg import Log
 
-sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
-import make_test_bag  # noqa: E402
+import make_test_bag  # beside this file: run as a script, its folder is on sys.path
 
 NODE = "/minor"
 WAIT = 30.0

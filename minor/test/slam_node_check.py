@@ -25,12 +25,9 @@ from sensor_msgs.msg import LaserScan
 from std_srvs.srv import SetBool, Trigger
 from tf2_msgs.msg import TFMessage
 
+from minor.map_io import load_map
+
 PKG_DIR = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
-try:
-    from minor.map_io import load_map
-except ImportError:
-    sys.path.insert(0, os.path.join(PKG_DIR, "src"))
-    from minor.map_io import load_map
 
 NODE = "/minor"
 PARTICLES = 5

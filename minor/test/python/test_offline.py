@@ -7,24 +7,17 @@ The synthetic bag comes from minor/test/make_test_bag.py.
 
 import os
 import subprocess
-import sys
 
 import numpy as np
 import pytest
 
+from minor.map_io import load_map
+from offline_tool import SLAM_OFFLINE, needs_binary
+
 HERE = os.path.dirname(os.path.realpath(__file__))
-TEST_DIR = os.path.dirname(HERE)
 REPO = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
 BREEZY_BAG = os.path.abspath(os.path.join(REPO, "..", "shared", "data", "breezy_exp2.bag"))
 BREEZY_SCANS = 641
-
-if TEST_DIR not in sys.path:
-    sys.path.insert(0, TEST_DIR)
-
-from minor.map_io import load_map  # noqa: E402  (conftest puts minor/src on sys.path)
-
-
-from offline_tool import SLAM_OFFLINE, needs_binary  # noqa: E402
 
 
 def run(*args, timeout=300):

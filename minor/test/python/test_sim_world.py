@@ -206,7 +206,8 @@ def test_shipped_maps_match_regeneration(shipped, tmp_path):
     map_io.write_map(fresh, occ, spec.resolution, spec.origin)
     for ext in (".pgm", ".yaml"):
         with open(base + ext, "rb") as a, open(fresh + ext, "rb") as b:
-            assert a.read() == b.read(), "%s%s is stale: run scripts/make_world_maps" % (base, ext)
+            assert a.read() == b.read(), \
+                "%s%s is stale: rosrun minor make_world_maps regenerates it" % (base, ext)
     loaded = map_io.load_map(base + ".yaml")
     assert np.array_equal(loaded.occupancy, occ)
     assert loaded.resolution == pytest.approx(world.resolution)
