@@ -55,6 +55,17 @@ def se2_relative(a, b):
     return se2_compose(se2_inverse(a), b)
 
 
+def quaternion_yaw(x, y, z, w):
+    """Yaw (rad) of unit quaternion(s) (x, y, z, w), scalars or arrays: the
+    rotation about z, as a planar robot's pose keeps it (roll, pitch dropped)."""
+    return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def yaw_of(q):
+    """Yaw (rad, a float) of a geometry_msgs/Quaternion, or anything with x, y, z, w."""
+    return float(quaternion_yaw(q.x, q.y, q.z, q.w))
+
+
 def transform_points(pose, xy):
     """Points (N, 2) given in frame ``pose`` expressed in the parent frame."""
     pose = np.asarray(pose, dtype=float)
@@ -183,8 +194,7 @@ def load_tum(path):
     rows = _read_rows(path, None)
     arr = np.array([[float(v) for v in r[:8]] for r in rows], dtype=float)
     arr = arr.reshape(-1, 8)
-    qx, qy, qz, qw = arr[:, 4], arr[:, 5], arr[:, 6], arr[:, 7]
-    yaw = np.arctan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
+    yaw = quaternion_yaw(arr[:, 4], arr[:, 5], arr[:, 6], arr[:, 7])
     return Trajectory(arr[:, 0], np.column_stack([arr[:, 1], arr[:, 2], yaw]))
 
 

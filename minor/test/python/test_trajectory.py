@@ -1,13 +1,15 @@
 """Trajectory files, SE(2) helpers and time association."""
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
 from minor.trajectory import (CSV_HEADER, Trajectory, associate, interpolate,
                               load_csv, load_gt_csv, load_trajectory, load_tum,
-                              nearest_indices, save_csv, save_tum, se2_compose,
-                              se2_inverse, se2_relative, transform_points,
-                              wrap_angle)
+                              nearest_indices, quaternion_yaw, save_csv, save_tum,
+                              se2_compose, se2_inverse, se2_relative,
+                              transform_points, wrap_angle, yaw_of)
 
 
 def _traj(n=50, seed=0):
@@ -135,3 +137,20 @@ def test_associate_methods():
     np.testing.assert_allclose(t, [3.0])
     with pytest.raises(ValueError):
         associate(est, gt, method="bogus")
+
+
+def test_yaw_of_quaternion():
+    for yaw in (0.0, 0.7, -2.5, 3.0):
+        q = SimpleNamespace(x=0.0, y=0.0, z=np.sin(yaw / 2), w=np.cos(yaw / 2))
+        assert yaw_of(q) == pytest.approx(yaw)
+        assert isinstance(yaw_of(q), float)
+        # -q is the same rotation
+        assert quaternion_yaw(-q.x, -q.y, -q.z, -q.w) == pytest.approx(yaw)
+    # Yaw 0.5 then roll 0.2 about the turned x axis: the heading stays 0.5.
+    yaw, roll = 0.5, 0.2
+    q = (np.sin(roll / 2) * np.cos(yaw / 2), np.sin(roll / 2) * np.sin(yaw / 2),
+         np.cos(roll / 2) * np.sin(yaw / 2), np.cos(roll / 2) * np.cos(yaw / 2))
+    assert quaternion_yaw(*q) == pytest.approx(yaw)
+    many = np.array([0.1, -1.2, 2.9])
+    np.testing.assert_allclose(quaternion_yaw(0 * many, 0 * many, np.sin(many / 2),
+                                              np.cos(many / 2)), many)
