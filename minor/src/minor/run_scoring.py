@@ -12,12 +12,6 @@ from minor.trajectory import (interpolate, load_csv, save_csv, se2_compose, se2_
                               Trajectory)
 
 
-def ground_truth_map_path(world_path):
-    """The map_server YAML shipped beside a world file (<name>_map.yaml)."""
-    base, _ = os.path.splitext(world_path)
-    return base + "_map.yaml"
-
-
 def map_to_world_at_start(est, gt, fallback):
     """The map frame is the base's pose at the first processed scan. Where the ground
     truth covers that stamp, that is the true pose then (composed with the inverse of

@@ -12,8 +12,9 @@ from minor import map_io
 from minor.sim import raycast
 from minor.sim.lds01 import LDS01
 from minor.sim.robot import FOOTPRINT_RADIUS, LASER_X
-from minor.sim.world import (WorldError, is_world_file, load_world, map_basename,
-                             rasterise)
+from minor.sim.world import (WorldError, ground_truth_map_path, is_world_file, load_world,
+                             map_basename, package_worlds_dir, rasterise, resolve_world,
+                             shipped_worlds)
 
 PKG = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 WORLDS = os.path.join(PKG, "worlds")
@@ -212,6 +213,34 @@ def test_shipped_maps_match_regeneration(shipped, tmp_path):
     assert np.array_equal(loaded.occupancy, occ)
     assert loaded.resolution == pytest.approx(world.resolution)
     assert loaded.origin == pytest.approx(spec.origin, abs=1e-6)
+
+
+def test_worlds_resolve_by_path_or_name(tmp_path, monkeypatch):
+    worlds = package_worlds_dir()
+    assert os.path.realpath(worlds) == os.path.realpath(WORLDS)
+    assert [os.path.realpath(p) for p in shipped_worlds()] == \
+        [os.path.realpath(p) for p in SHIPPED]
+    room = os.path.join(worlds, "room.yaml")
+    assert resolve_world("room") == room
+    assert resolve_world("room.yaml") == room
+    own = tmp_path / "room.yaml"
+    own.write_text(GOOD)
+    assert resolve_world(str(own)) == str(own)   # a path wins over a shipped name
+    monkeypatch.chdir(tmp_path)
+    assert resolve_world("room.yaml") == "room.yaml"
+    (tmp_path / "corridor_loop").mkdir()   # a folder is not a world file
+    assert resolve_world("corridor_loop") == os.path.join(worlds, "corridor_loop.yaml")
+    # Unknown: returned as given, so that the error names it.
+    assert resolve_world("no_such_world") == "no_such_world"
+    with pytest.raises(WorldError, match="^no_such_world:1: cannot read"):
+        load_world(resolve_world("no_such_world"))
+
+
+def test_ground_truth_map_beside_world():
+    for path in shipped_worlds():
+        gt = ground_truth_map_path(path)
+        assert gt == map_basename(path) + ".yaml" and os.path.isfile(gt)
+    assert ground_truth_map_path("/a/b/room.yaml") == "/a/b/room_map.yaml"
 
 
 def test_make_world_maps_check_mode():

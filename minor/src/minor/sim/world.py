@@ -32,6 +32,7 @@ pillars and boxes beyond their boundary cells, and outside the outer walls.
 That is what a perfect laser mapper could know.
 """
 
+import glob
 import math
 import os
 from dataclasses import dataclass, field
@@ -409,6 +410,49 @@ def map_basename(world_path):
     return stem + "_map"
 
 
+def ground_truth_map_path(world_path):
+    """The map_server YAML of a world's ground-truth map, beside the world file."""
+    return map_basename(world_path) + ".yaml"
+
+
 def is_world_file(path):
     """World files are the *.yaml in worlds/ that are not *_map.yaml maps."""
     return path.endswith(".yaml") and not path.endswith("_map.yaml")
+
+
+# ---------------------------------------------------------------------------
+# Finding world files: every tool takes a world as a YAML path or by name.
+
+def package_worlds_dir():
+    """The package's worlds/ folder.
+
+    In a checkout, and in a devel space (which imports this very source), it is
+    <pkg>/worlds beside this file; an installed package has no such folder here
+    and finds its share/minor/worlds through rospkg.
+    """
+    here = os.path.normpath(os.path.join(os.path.dirname(os.path.realpath(__file__)),
+                                         "..", "..", "..", "worlds"))
+    if os.path.isdir(here):
+        return here
+    try:
+        import rospkg   # imported only here: the simulator core stays ROS-free
+        return os.path.join(rospkg.RosPack().get_path("minor"), "worlds")
+    except Exception:   # no rospkg, or minor not on ROS_PACKAGE_PATH
+        return here
+
+
+def shipped_worlds():
+    """Paths of the package's world files, sorted."""
+    return sorted(p for p in glob.glob(os.path.join(package_worlds_dir(), "*.yaml"))
+                  if is_world_file(p))
+
+
+def resolve_world(value):
+    """The world file ``value`` names: a world YAML's path as given, else the
+    shipped world of that name ("room" or "room.yaml"). Anything else comes
+    back unchanged, so that load_world's error names what was given."""
+    if os.path.isfile(value):
+        return value
+    named = os.path.join(package_worlds_dir(),
+                         value if value.endswith(".yaml") else value + ".yaml")
+    return named if os.path.isfile(named) else value
