@@ -17,24 +17,9 @@ import rospy
 import rostest
 
 from minor import map_io
+from minor.binaries import find_slam_offline
 from minor.evaluate import align_se2, map_quality
 from minor.trajectory import associate, load_csv
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-
-
-def find_offline():
-    env = os.environ.get("MINOR_SLAM_OFFLINE")
-    if env:
-        return env
-    try:
-        out = subprocess.run(["catkin_find", "--first-only", "minor", "slam_offline"],
-                             capture_output=True, text=True, check=False).stdout.strip()
-        if out:
-            return out.splitlines()[0]
-    except OSError:
-        pass
-    return os.path.join(HERE, "..", "..", "build", "ws", "devel", "lib", "minor", "slam_offline")
 
 
 class EndToEnd(unittest.TestCase):
@@ -77,7 +62,9 @@ class EndToEnd(unittest.TestCase):
                 time.sleep(0.5)
             self.assertTrue(os.path.exists(bag), "the run recorded no bag at %s" % bag)
             replay = os.path.join(self.out_dir, "replay")
-            res = subprocess.run([find_offline(), "--bag", bag, "--out", replay],
+            offline = find_slam_offline()
+            self.assertIsNotNone(offline, "slam_offline not found (see minor.binaries)")
+            res = subprocess.run([offline, "--bag", bag, "--out", replay],
                                  capture_output=True, text=True, timeout=300, check=False)
             self.assertEqual(res.returncode, 0, res.stderr)
             live = map_io.load_map(os.path.join(self.out_dir, "map.yaml"))

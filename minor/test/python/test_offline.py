@@ -1,7 +1,8 @@
 """slam_offline end to end (no ROS master): determinism, bad input, a real bag.
 
-The binary is $MINOR_SLAM_OFFLINE, else <repo>/build/ws/devel/lib/minor/slam_offline,
-else what `catkin_find minor slam_offline` finds; the tests skip if it is not built.
+The binary is what minor.binaries.find_slam_offline finds ($MINOR_SLAM_OFFLINE, else
+<repo>/build/ws/devel/lib/minor/slam_offline, else `catkin_find minor slam_offline`, else
+the PATH); the tests skip if it is not built.
 The synthetic bag comes from minor/test/make_test_bag.py.
 """
 

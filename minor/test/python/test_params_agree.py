@@ -17,6 +17,8 @@ import subprocess
 import pytest
 import yaml
 
+from offline_tool import SLAM_OFFLINE, needs_binary
+
 HERE = os.path.dirname(os.path.realpath(__file__))
 REPO = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
 CONFIG = os.path.join(REPO, "minor", "config", "slam.yaml")
@@ -24,9 +26,6 @@ README = os.path.join(REPO, "README.md")
 BEGIN, END = "<!-- params:begin -->", "<!-- params:end -->"
 ROW = re.compile(r"^\s*\|\s*`~([A-Za-z0-9_]+)`\s*\|\s*([A-Za-z0-9_]+)\s*\|\s*`([^`]*)`\s*\|")
 TYPES = {"bool": (bool,), "int": (int,), "double": (int, float), "string": (str,)}
-
-
-from offline_tool import SLAM_OFFLINE, needs_binary  # noqa: E402
 
 
 def _value(text):
