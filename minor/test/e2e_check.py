@@ -18,8 +18,9 @@ import rostest
 
 from minor import map_io
 from minor.binaries import find_slam_offline
-from minor.evaluate import align_se2, map_quality
+from minor.map_metrics import map_quality
 from minor.trajectory import associate, load_csv
+from minor.trajectory_metrics import align_se2
 
 
 class EndToEnd(unittest.TestCase):

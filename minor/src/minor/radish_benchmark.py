@@ -8,9 +8,9 @@ import time
 
 import yaml
 
-from minor import evaluate as ev
 from minor import map_io
 from minor import report
+from minor.relations import load_relations, relations_error
 from minor.trajectory import load_csv
 
 # Published mean translational errors (m) on these logs, with their sources.
@@ -48,7 +48,7 @@ def run_log(offline, bag, relations, out_dir, params=None, overrides=()):
     with open(os.path.join(out_dir, "summary.yaml")) as f:
         summary = yaml.safe_load(f)
     est = load_csv(os.path.join(out_dir, "trajectory.csv"))
-    scores = ev.relations_error(est, ev.load_relations(relations))
+    scores = relations_error(est, load_relations(relations))
     try:
         report.render_map_png(map_io.load_map(os.path.join(out_dir, "map.yaml")),
                               os.path.join(out_dir, "map_trajectory.png"),

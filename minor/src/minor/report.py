@@ -3,7 +3,7 @@
 matplotlib with the Agg backend only, so it works headless (CI, ssh, docker).
 Figures are drawn in world coordinates: the estimated map and path are moved
 from the ``map`` frame with ``map_to_world`` (x, y, yaw), as in
-:mod:`minor.evaluate`.
+:mod:`minor.trajectory_metrics`.
 """
 
 import os
@@ -14,9 +14,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.transforms import Affine2D  # noqa: E402
 import numpy as np  # noqa: E402
 
-from minor.evaluate import (score_rows, unaligned_transform,  # noqa: E402
-                            align_se2, pose_errors)
+from minor.scores import score_rows  # noqa: E402
 from minor.trajectory import Trajectory, associate, se2_compose  # noqa: E402
+from minor.trajectory_metrics import (align_se2, pose_errors,  # noqa: E402
+                                      unaligned_transform)
 
 _COLOURS = ["tab:green", "tab:red", "tab:blue", "tab:orange", "tab:purple"]
 
@@ -159,7 +160,7 @@ def write_report(out_dir, est_traj, gt_traj, est_map, gt_map, scores,
 
     Any of gt_traj, est_map, gt_map may be None; the figures that need them
     are then left out. Maps may be MapData or YAML paths. ``scores`` is the
-    dict from :func:`minor.evaluate.evaluate`.
+    dict from :func:`minor.scores.evaluate`.
     """
     os.makedirs(out_dir, exist_ok=True)
     est_map, gt_map = _as_map(est_map), _as_map(gt_map)

@@ -5,9 +5,10 @@ import os
 
 import numpy as np
 
-from minor import evaluate as ev
 from minor import map_io
 from minor import report
+from minor.map_metrics import map_quality
+from minor.scores import evaluate
 from minor.trajectory import (interpolate, load_csv, save_csv, se2_compose, se2_inverse,
                               Trajectory)
 
@@ -35,13 +36,13 @@ def score_run(out_dir, est_csv, gt_csv, world_start, gt_map_yaml=None, map_yaml=
     world_start = map_to_world_at_start(est, gt, world_start)
     est_map = map_io.load_map(map_yaml) if map_yaml and os.path.exists(map_yaml) else None
     gt_map = map_io.load_map(gt_map_yaml) if gt_map_yaml and os.path.exists(gt_map_yaml) else None
-    scores = ev.evaluate(est, gt_traj=gt, est_map=est_map, gt_map=gt_map,
+    scores = evaluate(est, gt_traj=gt, est_map=est_map, gt_map=gt_map,
                          map_to_world=tuple(world_start))
     if est_map is not None and gt_map is not None and "ate" in scores:
         # The map is compared in the frame that best fits the whole trajectory
         # (the ATE's SE(2) alignment), not through the single first pose.
         aligned = tuple(scores["ate"]["alignment"])
-        scores["map"] = ev.map_quality(est_map, gt_map, aligned)
+        scores["map"] = map_quality(est_map, gt_map, aligned)
         scores["map"]["map_to_world"] = [float(v) for v in aligned]
     with open(os.path.join(out_dir, "scores.json"), "w") as f:
         json.dump(scores, f, indent=2, default=float)

@@ -7,13 +7,14 @@ import subprocess
 import numpy as np
 import pytest
 
-from minor.evaluate import (align_se2, ate_aligned, ate_unaligned, dilate,
-                            evaluate, load_relations, main, map_quality,
-                            relations_error, resample_to_grid, rpe_per_metre,
-                            Relations)
+from minor.evaluate import main
 from minor.map_io import MapData, write_map
+from minor.map_metrics import dilate, map_quality, resample_to_grid
+from minor.relations import Relations, load_relations, relations_error
+from minor.scores import evaluate
 from minor.trajectory import (Trajectory, save_csv, se2_compose, se2_inverse,
                               se2_relative, wrap_angle)
+from minor.trajectory_metrics import align_se2, ate_aligned, ate_unaligned, rpe_per_metre
 
 HERE = os.path.dirname(os.path.realpath(__file__))  # through the workspace link too
 REPO = os.path.abspath(os.path.join(HERE, "..", "..", ".."))

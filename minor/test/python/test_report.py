@@ -8,9 +8,9 @@ import matplotlib.image as mpimg  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from minor.evaluate import evaluate, score_rows  # noqa: E402
 from minor.map_io import MapData, write_map  # noqa: E402
 from minor.report import render_map_png, write_report  # noqa: E402
+from minor.scores import evaluate, score_rows  # noqa: E402
 from minor.trajectory import Trajectory, se2_relative  # noqa: E402
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
