@@ -19,9 +19,16 @@ from minor.trajectory import load_trajectory
 def build_parser():
     p = argparse.ArgumentParser(
         prog="evaluate", description="Score a SLAM run: ATE/RPE against ground "
-        "truth, map precision/recall/F1, Kuemmerle et al. 2009 relations.")
-    p.add_argument("--traj", required=True,
-                   help="estimated trajectory (CSV t,x,y,theta or TUM), map frame")
+        "truth, map precision/recall/F1, Kuemmerle et al. 2009 relations.",
+        formatter_class=argparse.RawDescriptionHelpFormatter, epilog="""\
+examples:
+  evaluate --traj out/trajectory.csv --gt ground_truth.csv \\
+           [--map out/map.yaml --gt-map minor/worlds/room_map.yaml]
+  evaluate --map out/map.yaml --gt-map minor/worlds/room_map.yaml --map-to-world X Y YAW
+  evaluate --traj out/trajectory.csv --relations aces.relations""")
+    p.add_argument("--traj",
+                   help="estimated trajectory (CSV t,x,y,theta or TUM), map frame; "
+                   "needed by --gt and --relations, not by map-only scoring")
     p.add_argument("--traj-format", choices=["auto", "csv", "tum"], default="auto")
     p.add_argument("--gt", help="ground-truth trajectory (CSV or TUM), world frame")
     p.add_argument("--assoc", choices=["interpolate", "nearest"],
@@ -55,7 +62,15 @@ def main(argv=None):
     if bool(args.map) != bool(args.gt_map):
         print("evaluate: --map and --gt-map go together", file=sys.stderr)
         return 2
-    est = load_trajectory(args.traj, args.traj_format)
+    if not args.traj and (args.gt or args.relations):
+        print("evaluate: --gt and --relations score a trajectory: give --traj",
+              file=sys.stderr)
+        return 2
+    if not args.traj and not args.map:
+        print("evaluate: nothing to score: give --traj (with --gt or --relations) "
+              "or --map and --gt-map", file=sys.stderr)
+        return 2
+    est = load_trajectory(args.traj, args.traj_format) if args.traj else None
     gt = load_trajectory(args.gt) if args.gt else None
     est_map = gt_map = None
     if args.map:

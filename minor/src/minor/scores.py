@@ -10,13 +10,19 @@ from minor.trajectory import associate
 from minor.trajectory_metrics import ate_aligned, ate_unaligned, rpe_per_metre
 
 
-def evaluate(est_traj, gt_traj=None, est_map=None, gt_map=None,
+def evaluate(est_traj=None, gt_traj=None, est_map=None, gt_map=None,
              map_to_world=None, relations=None, assoc="interpolate",
              max_dt=0.02, max_gap=0.5, segment_length=1.0,
              relations_max_dt=1e-3, tolerance_cells=1):
     """All applicable scores as a nested dict (sections: ate, ate_unaligned,
-    rpe, map, relations); sections whose inputs are missing are left out."""
-    scores = {"n_est_poses": int(len(est_traj))}
+    rpe, map, relations); sections whose inputs are missing are left out.
+
+    A map alone (no est_traj) scores the map section only; ground truth and
+    relations score a trajectory, so they need est_traj.
+    """
+    if est_traj is None and (gt_traj is not None or relations is not None):
+        raise ValueError("ground truth and relations score a trajectory: est_traj is None")
+    scores = {} if est_traj is None else {"n_est_poses": int(len(est_traj))}
     if gt_traj is not None:
         t, est, gt = associate(est_traj, gt_traj, method=assoc, max_dt=max_dt,
                                max_gap=max_gap)

@@ -417,6 +417,43 @@ def test_main_writes_json(tmp_path, capsys):
                  "--map", str(tmp_path / "gt_map.yaml")]) == 2
 
 
+def test_main_scores_a_map_without_trajectory(tmp_path, capsys):
+    room = _room()
+    frame = np.array([0.7, -0.3, 0.4])  # the map frame's pose in the world
+    occ = room.occupancy.copy()
+    occ[10:12, 10:12] = 100  # four false cells, far from any wall
+    write_map(str(tmp_path / "gt_map"), room.occupancy, room.resolution, room.origin)
+    write_map(str(tmp_path / "est_map"), occ, room.resolution,
+              se2_relative(frame, np.asarray(room.origin)))
+    maps = ["--map", str(tmp_path / "est_map.yaml"), "--gt-map", str(tmp_path / "gt_map.yaml")]
+    out = tmp_path / "scores.json"
+    assert main(maps + ["--map-to-world", *map(str, frame), "--json", str(out)]) == 0
+    assert "Map vs ground truth" in capsys.readouterr().out
+    scores = json.loads(out.read_text())
+    assert set(scores) == {"map"}
+    walls = int((room.occupancy == 100).sum())
+    free = int((room.occupancy == 0).sum())
+    assert scores["map"]["recall"] == 1.0
+    assert scores["map"]["precision"] == pytest.approx(walls / (walls + 4))
+    assert scores["map"]["free_agreement"] == pytest.approx((free - 4) / free)
+    assert scores["map"]["free_coverage"] == pytest.approx(1.0)
+    # Without the frame the map is taken to be in the world frame: wrong here.
+    assert main(maps + ["--json", str(out)]) == 0
+    assert json.loads(out.read_text())["map"]["f1"] < 0.5
+
+
+def test_main_rejects_what_it_cannot_score(tmp_path, capsys):
+    gt, est, start = _run_files(tmp_path)
+    assert main([]) == 2
+    assert main(["--gt", str(tmp_path / "gt.csv")]) == 2
+    assert main(["--relations", str(tmp_path / "run.relations"),
+                 "--map", str(tmp_path / "est_map.yaml"),
+                 "--gt-map", str(tmp_path / "gt_map.yaml")]) == 2
+    assert "give --traj" in capsys.readouterr().err
+    with pytest.raises(ValueError):
+        evaluate(None, gt)
+
+
 def test_script_runs_from_source_tree(tmp_path):
     gt, est, start = _run_files(tmp_path)
     script = os.path.join(REPO, "minor", "scripts", "evaluate")
