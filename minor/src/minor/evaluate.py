@@ -14,6 +14,7 @@ from minor.map_io import load_map
 from minor.relations import load_relations
 from minor.scores import evaluate, format_scores
 from minor.trajectory import load_trajectory
+from minor.trajectory_metrics import map_to_world_from_truth
 
 
 def build_parser():
@@ -44,8 +45,13 @@ examples:
     p.add_argument("--map", help="estimated map YAML (map frame)")
     p.add_argument("--gt-map", help="ground-truth map YAML (world frame)")
     p.add_argument("--map-to-world", type=float, nargs=3, metavar=("X", "Y", "YAW"),
-                   help="pose of the map frame in the world (m, m, rad); used for "
-                   "the map and the unaligned ATE")
+                   help="world pose of the map frame (m, m, rad), used for the map "
+                   "and the unaligned ATE: the robot's base pose at the FIRST "
+                   "PROCESSED scan (the trajectory's first stamp), not the world's "
+                   "start pose, which the robot may have left before SLAM took its "
+                   "first scan. Default with --traj and --gt: the ground truth at "
+                   "the trajectory's first stamp; else the identity (the map "
+                   "frame is the world frame)")
     p.add_argument("--tolerance-cells", type=int, default=1)
     p.add_argument("--relations", help="Kuemmerle .relations file")
     p.add_argument("--relations-max-dt", type=float, default=1e-3,
@@ -55,6 +61,21 @@ examples:
                    help="also write report.md and figures into DIR")
     p.add_argument("--title", default="Run report")
     return p
+
+
+def _map_to_world(args, est, gt):
+    """(pose, source): --map-to-world if given, else the ground truth at the
+    trajectory's first stamp, so that nobody has to know which pose the map
+    frame is (see map_to_world_from_truth); (None, None) if neither."""
+    if args.map_to_world is not None:
+        return list(args.map_to_world), "--map-to-world"
+    found = map_to_world_from_truth(est, gt) if est is not None and gt is not None else None
+    if found is None:
+        return None, None
+    pose, t = found
+    which = ("the trajectory's first stamp" if t == est.t[0]
+             else "the first trajectory stamp it covers")
+    return [float(v) for v in pose], "the ground truth at t = %.3f s, %s" % (t, which)
 
 
 def main(argv=None):
@@ -76,11 +97,20 @@ def main(argv=None):
     if args.map:
         est_map, gt_map = load_map(args.map), load_map(args.gt_map)
     rel = load_relations(args.relations) if args.relations else None
-    scores = evaluate(est, gt, est_map, gt_map, args.map_to_world, rel,
+    map_to_world, source = _map_to_world(args, est, gt)
+    if source:
+        print("map to world: x %.3f m, y %.3f m, yaw %.3f rad (%s)"
+              % (tuple(map_to_world) + (source,)))
+    elif est_map is not None:
+        print("map to world: not given, so the map frame is taken as the world frame")
+    scores = evaluate(est, gt, est_map, gt_map, map_to_world, rel,
                       assoc=args.assoc, max_dt=args.max_dt, max_gap=args.max_gap,
                       segment_length=args.segment,
                       relations_max_dt=args.relations_max_dt,
                       tolerance_cells=args.tolerance_cells)
+    if source:
+        scores["map_to_world"] = {"pose": [float(v) for v in map_to_world],
+                                  "source": source}
     print(format_scores(scores))
     if args.json:
         d = os.path.dirname(os.path.abspath(args.json))
@@ -90,7 +120,7 @@ def main(argv=None):
     if args.report:
         from minor.report import write_report   # matplotlib: only when asked for
         path = write_report(args.report, est, gt, est_map, gt_map, scores,
-                            args.map_to_world, args.title)
+                            map_to_world, args.title)
         print("report: %s" % path)
     return 0
 

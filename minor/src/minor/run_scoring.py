@@ -3,26 +3,12 @@
 import json
 import os
 
-import numpy as np
-
 from minor import map_io
 from minor import report
 from minor.map_metrics import map_quality
 from minor.scores import evaluate
-from minor.trajectory import (interpolate, load_csv, save_csv, se2_compose, se2_inverse,
-                              Trajectory)
-
-
-def map_to_world_at_start(est, gt, fallback):
-    """The map frame is the base's pose at the first processed scan. Where the ground
-    truth covers that stamp, that is the true pose then (composed with the inverse of
-    the first estimate, the identity); otherwise the same at the first estimated pose
-    the ground truth covers, the recorder having started a little later."""
-    poses, valid = interpolate(gt, est.t)
-    if not valid.any():
-        return tuple(fallback)
-    i = int(np.argmax(valid))
-    return tuple(se2_compose(poses[i], se2_inverse(est.poses[i])))
+from minor.trajectory import load_csv, save_csv, Trajectory
+from minor.trajectory_metrics import map_to_world_from_truth
 
 
 def score_run(out_dir, est_csv, gt_csv, world_start, gt_map_yaml=None, map_yaml=None,
@@ -33,11 +19,14 @@ def score_run(out_dir, est_csv, gt_csv, world_start, gt_map_yaml=None, map_yaml=
     then). Writes scores.json and report.md."""
     est = load_csv(est_csv)
     gt = load_csv(gt_csv)
-    world_start = map_to_world_at_start(est, gt, world_start)
+    # The recorder may start a little after the first scan: then the true pose at the
+    # first estimated stamp it has (map_to_world_from_truth).
+    found = map_to_world_from_truth(est, gt)
+    world_start = tuple(found[0]) if found is not None else tuple(world_start)
     est_map = map_io.load_map(map_yaml) if map_yaml and os.path.exists(map_yaml) else None
     gt_map = map_io.load_map(gt_map_yaml) if gt_map_yaml and os.path.exists(gt_map_yaml) else None
     scores = evaluate(est, gt_traj=gt, est_map=est_map, gt_map=gt_map,
-                         map_to_world=tuple(world_start))
+                      map_to_world=tuple(world_start))
     if est_map is not None and gt_map is not None and "ate" in scores:
         # The map is compared in the frame that best fits the whole trajectory
         # (the ATE's SE(2) alignment), not through the single first pose.

@@ -4,14 +4,17 @@ unaligned), relative pose error per metre travelled.
 Pure numpy (no ROS). SI units, except rotational *errors*, which are in degrees
 (keys end in ``_deg``) as the literature gives them. The estimate lives in the
 SLAM ``map`` frame; ``map_to_world`` is the pose (x, y, yaw) of that frame in
-the world (for the simulator: the robot's true start pose).
+the world: the robot's true base pose at the first processed scan, which is not
+the world's start pose when the robot moved before SLAM took its first scan
+(see map_to_world_from_truth).
 """
 
 import math
 
 import numpy as np
 
-from minor.trajectory import se2_compose, se2_relative, wrap_angle
+from minor.trajectory import (interpolate, se2_compose, se2_inverse, se2_relative,
+                              wrap_angle)
 
 
 # --- absolute trajectory error ---------------------------------------------
@@ -83,6 +86,22 @@ def unaligned_transform(est_poses, gt_poses, map_to_world=None):
     if len(est) == 0:
         return np.zeros(3)
     return se2_compose(gt[0], se2_relative(est[0], np.zeros(3)))
+
+
+def map_to_world_from_truth(est, gt):
+    """The world pose of the map frame, read off the ground truth.
+
+    The map frame is the robot's base pose at the first processed scan, the
+    first stamp of ``est`` (a Trajectory in the map frame, its first pose the
+    identity), so it is the true pose then: gt(t) * inv(est(t)). If the ground
+    truth (a Trajectory, world frame) starts later, t is the first estimated
+    stamp it covers. Returns (pose, t), or None if it covers none.
+    """
+    poses, valid = interpolate(gt, est.t)
+    if not valid.any():
+        return None
+    i = int(np.argmax(valid))
+    return se2_compose(poses[i], se2_inverse(est.poses[i])), float(est.t[i])
 
 
 def ate_unaligned(est_poses, gt_poses, map_to_world=None):

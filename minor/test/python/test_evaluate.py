@@ -12,9 +12,10 @@ from minor.map_io import MapData, write_map
 from minor.map_metrics import dilate, map_quality, resample_to_grid
 from minor.relations import Relations, load_relations, relations_error
 from minor.scores import evaluate
-from minor.trajectory import (Trajectory, save_csv, se2_compose, se2_inverse,
-                              se2_relative, wrap_angle)
-from minor.trajectory_metrics import align_se2, ate_aligned, ate_unaligned, rpe_per_metre
+from minor.trajectory import (Trajectory, interpolate, save_csv, se2_compose,
+                              se2_inverse, se2_relative, wrap_angle)
+from minor.trajectory_metrics import (align_se2, ate_aligned, ate_unaligned,
+                                      map_to_world_from_truth, rpe_per_metre)
 
 HERE = os.path.dirname(os.path.realpath(__file__))  # through the workspace link too
 REPO = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
@@ -417,6 +418,74 @@ def test_main_writes_json(tmp_path, capsys):
                  "--map", str(tmp_path / "gt_map.yaml")]) == 2
 
 
+def test_map_to_world_from_truth_is_the_truth_at_the_first_stamp():
+    gt = _curvy()
+    first = 40  # SLAM's first scan 4 s after the ground truth began
+    est = Trajectory(gt.t[first:], se2_relative(gt.poses[first][None], gt.poses[first:]))
+    pose, t = map_to_world_from_truth(est, gt)
+    assert t == est.t[0]
+    np.testing.assert_allclose(pose, gt.poses[first], atol=1e-12)
+    assert np.hypot(*(pose[:2] - gt.poses[0][:2])) > 1.0  # not the start pose
+    # Between ground-truth samples: the interpolated truth.
+    between = Trajectory(est.t + 0.05, est.poses)
+    pose, t = map_to_world_from_truth(between, gt)
+    np.testing.assert_allclose(pose, interpolate(gt, [t])[0][0], atol=1e-12)
+    # Ground truth starting after the first scan: its first stamp, the estimate
+    # there composed out, gives the same frame.
+    pose, t = map_to_world_from_truth(est, Trajectory(gt.t[first + 10:], gt.poses[first + 10:]))
+    assert t == gt.t[first + 10]
+    np.testing.assert_allclose(pose, gt.poses[first], atol=1e-9)
+    assert map_to_world_from_truth(est, Trajectory([], np.zeros((0, 3)))) is None
+
+
+def _late_first_scan_files(tmp_path):
+    """A run whose first processed scan came 4 s after the ground truth began,
+    the robot 1.7 m and 85 degrees from the world's start pose by then; the map
+    and trajectory are in the frame of the base at that scan."""
+    gt = _curvy()
+    first = 40
+    frame = gt.poses[first]
+    est = Trajectory(gt.t[first:], se2_relative(frame[None], gt.poses[first:]))
+    save_csv(str(tmp_path / "gt.csv"), gt)
+    save_csv(str(tmp_path / "est.csv"), est)
+    room = _room()
+    write_map(str(tmp_path / "gt_map"), room.occupancy, room.resolution, room.origin)
+    write_map(str(tmp_path / "est_map"), room.occupancy, room.resolution,
+              se2_relative(frame, np.asarray(room.origin)))
+    args = ["--traj", str(tmp_path / "est.csv"), "--gt", str(tmp_path / "gt.csv"),
+            "--map", str(tmp_path / "est_map.yaml"), "--gt-map", str(tmp_path / "gt_map.yaml")]
+    return gt, est, frame, args
+
+
+def test_main_derives_map_to_world_from_the_first_stamp(tmp_path, capsys):
+    gt, est, frame, args = _late_first_scan_files(tmp_path)
+    out = tmp_path / "scores.json"
+    assert main(args + ["--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "map to world: x %.3f m, y %.3f m, yaw %.3f rad (the ground truth at t = %.3f s, " \
+        "the trajectory's first stamp)" % (tuple(frame) + (est.t[0],)) in text
+    scores = json.loads(out.read_text())
+    np.testing.assert_allclose(scores["map_to_world"]["pose"], frame, atol=1e-6)
+    assert scores["map"]["f1"] == pytest.approx(1.0)
+    assert scores["ate_unaligned"]["rmse_m"] == pytest.approx(0, abs=1e-5)
+    # The world's start pose, where the ground truth begins, is not the map frame:
+    # scored through it the same map is far off (0.38 instead of 0.93 on a demo run).
+    start = gt.poses[0]
+    assert main(args + ["--map-to-world", *map(str, start), "--json", str(out)]) == 0
+    scores = json.loads(out.read_text())
+    assert scores["map_to_world"]["source"] == "--map-to-world"
+    assert scores["map"]["f1"] < 0.5
+    assert scores["ate_unaligned"]["rmse_m"] > 1.0
+
+
+def test_help_says_which_pose_the_map_frame_is(capsys):
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "the robot's base pose at the FIRST PROCESSED scan" in text
+    assert "not the world's start pose" in text
+
+
 def test_main_scores_a_map_without_trajectory(tmp_path, capsys):
     room = _room()
     frame = np.array([0.7, -0.3, 0.4])  # the map frame's pose in the world
@@ -430,7 +499,7 @@ def test_main_scores_a_map_without_trajectory(tmp_path, capsys):
     assert main(maps + ["--map-to-world", *map(str, frame), "--json", str(out)]) == 0
     assert "Map vs ground truth" in capsys.readouterr().out
     scores = json.loads(out.read_text())
-    assert set(scores) == {"map"}
+    assert set(scores) == {"map", "map_to_world"}  # no trajectory sections
     walls = int((room.occupancy == 100).sum())
     free = int((room.occupancy == 0).sum())
     assert scores["map"]["recall"] == 1.0
