@@ -49,7 +49,7 @@ def _fields(**kw):
     return fn
 
 
-# Malformed scans the node must reject (each counted in "scans rejected").
+# Malformed scans the node must reject (each counted in "rejected (malformed)").
 REJECTED = [
     ("all NaN ranges", _ranges(float("nan"))),
     ("all -inf ranges", _ranges(float("-inf"))),
@@ -77,7 +77,7 @@ class BadInputCheck(unittest.TestCase):
         rospy.init_node("slam_node_bad_input_check")
         cls.lock = threading.Lock()
         cls.warnings = []        # (name, msg) of WARN+ from the node
-        cls.rejected = None      # "scans rejected" from the node's diagnostics
+        cls.rejected = None      # "rejected (malformed)" from the diagnostics
         cls.n_particles = 0
         cls.maps = []
         rospy.Subscriber("/rosout", Log, cls._log_cb, queue_size=100)
@@ -129,7 +129,7 @@ class BadInputCheck(unittest.TestCase):
         for status in msg.status:
             if status.name.endswith("PF-TinySLAM"):
                 for kv in status.values:
-                    if kv.key == "scans rejected":
+                    if kv.key == "rejected (malformed)":
                         cls.rejected = int(kv.value)
 
     @classmethod
