@@ -45,10 +45,12 @@ add_library(${PROJECT_NAME}_core
   src/core/laser_scan.cpp
   src/core/map_export.cpp
   src/core/map_update.cpp
+  src/core/map_renderer.cpp
   src/core/mapper.cpp
   src/core/motion_model.cpp
   src/core/occupancy_grid.cpp
   src/core/particle_filter.cpp
+  src/core/render_grid.cpp
   src/core/resampler.cpp
   src/core/scan_matcher.cpp
   src/core/sensor_model.cpp

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,18 @@ struct DenseMap {
   std::vector<uint16_t> raw;              // TinySLAM values, same layout
   std::vector<uint8_t> observed;          // 1 where the cell was ever written
 };
+
+/// Occupancy row by row (-1 unknown, 0..100; row 0 at origin_y): what the map
+/// writers stream from, so that no dense copy of a large map is made for a file.
+struct OccupancyRows {
+  int width = 0, height = 0;                    // cells
+  double resolution = 0.05;                     // m/cell
+  double origin_x = 0.0, origin_y = 0.0;        // m
+  std::function<void(int y, int8_t* out)> row;  // fills `width` cells of row y
+};
+
+/// The rows of a dense map.
+OccupancyRows occupancyRows(const DenseMap& map);
 
 /// Occupancy in percent from a TinySLAM cell value (0 free .. 100 occupied).
 inline int8_t occupancyPercent(uint16_t value) {
@@ -36,18 +49,20 @@ struct SaveThresholds {
 
 /// Writes `base`.pgm + `base`.yaml as map_server/map_saver do. Returns false and
 /// sets `error` on failure.
-bool saveMapServerFiles(const DenseMap& map, const std::string& base, const SaveThresholds& t,
+bool saveMapServerFiles(const OccupancyRows& map, const std::string& base, const SaveThresholds& t,
                         std::string* error);
 
 /// Writes an 8-bit greyscale PNG of the occupancy (white free, black occupied, grey
 /// unknown), top row = highest y. Optional path (x, y in the map frame, metres)
 /// drawn in red.
-bool savePng(const DenseMap& map, const std::string& path,
+bool savePng(const OccupancyRows& map, const std::string& path,
              const std::vector<std::pair<double, double>>& trajectory, std::string* error);
 
 /// Lossless copy of the 16-bit grid and its observed mask, in a small documented
 /// binary format ("MINORGRID1"), and its reader.
 bool saveRawGrid(const DenseMap& map, const std::string& path, std::string* error);
+/// The same, streamed from the grid over its observed cells (no dense copy).
+bool saveRawGrid(const OccupancyGrid& grid, const std::string& path, std::string* error);
 bool loadRawGrid(const std::string& path, DenseMap* map, std::string* error);
 
 }  // namespace minor

@@ -8,6 +8,8 @@
 #include <memory>
 #include <vector>
 
+#include "minor/tile_array.h"
+
 namespace minor {
 
 /// Cell values are the belief that a cell is free, TinySLAM-style: 0 is certainly
@@ -122,11 +124,8 @@ class OccupancyGrid {
   void clear();
 
   const Tile* tile(int cx, int cy) const {
-    const int tx = (cx >> kTileBits) - tx0_, ty = (cy >> kTileBits) - ty0_;
-    if (static_cast<unsigned>(tx) >= static_cast<unsigned>(ntx_) ||
-        static_cast<unsigned>(ty) >= static_cast<unsigned>(nty_))
-      return nullptr;
-    return tiles_[static_cast<size_t>(ty) * ntx_ + tx].get();
+    const std::shared_ptr<Tile>* t = tiles_.find(cx >> kTileBits, cy >> kTileBits);
+    return t ? t->get() : nullptr;
   }
 
   static int cellOffset(int cx, int cy) {
@@ -150,9 +149,7 @@ class OccupancyGrid {
 
   double resolution_;
   double inv_resolution_;
-  int tx0_ = 0, ty0_ = 0;  // tile coordinates of tiles_[0]
-  int ntx_ = 0, nty_ = 0;
-  std::vector<std::shared_ptr<Tile>> tiles_;
+  TileArray<std::shared_ptr<Tile>> tiles_;
 };
 
 }  // namespace minor

@@ -41,8 +41,9 @@ struct RenderOptions {
   int margin = 1;  // cells of border
 };
 
-/// Occupancy 100 / 0 / -1 (occupied, free, never reached) over the scans' extent;
-/// `observed` is set, `raw` left empty (the TinySLAM values live in the grid).
+/// Occupancy 100 / 0 / -1 (occupied, free, never reached) over the scans' extent,
+/// cast into a RenderGrid at once; `observed` is set, `raw` left empty (the
+/// TinySLAM values live in the grid).
 DenseMap renderMap(const std::vector<PosedScan>& scans, double resolution,
                    const RenderOptions& options = RenderOptions());
 

@@ -1,5 +1,6 @@
 #include "minor/map_export.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -188,7 +189,20 @@ std::string yamlQuoted(const std::string& s) {
 
 }  // namespace
 
-bool saveMapServerFiles(const DenseMap& map, const std::string& base, const SaveThresholds& t,
+OccupancyRows occupancyRows(const DenseMap& map) {
+  OccupancyRows rows;
+  rows.width = map.width;
+  rows.height = map.height;
+  rows.resolution = map.resolution;
+  rows.origin_x = map.origin_x;
+  rows.origin_y = map.origin_y;
+  rows.row = [&map](int y, int8_t* out) {
+    std::copy_n(&map.occupancy[static_cast<size_t>(y) * map.width], map.width, out);
+  };
+  return rows;
+}
+
+bool saveMapServerFiles(const OccupancyRows& map, const std::string& base, const SaveThresholds& t,
                         std::string* error) {
   const std::string pgm = base + ".pgm", yaml = base + ".yaml";
   AtomicFile pgm_file(pgm);
@@ -197,10 +211,12 @@ bool saveMapServerFiles(const DenseMap& map, const std::string& base, const Save
   std::ostream& f = pgm_file.stream();
   f << "P5\n# CREATOR: minor " << map.resolution << " m/pix\n"
     << map.width << " " << map.height << "\n255\n";
+  std::vector<int8_t> cells(static_cast<size_t>(map.width));
   std::vector<char> row(static_cast<size_t>(map.width));
   for (int y = map.height - 1; y >= 0; --y) {  // PGM rows run top (max y) to bottom
+    map.row(y, cells.data());
     for (int x = 0; x < map.width; ++x) {
-      const int v = map.occupancy[static_cast<size_t>(y) * map.width + x];
+      const int v = cells[x];
       row[x] = static_cast<char>(v >= 0 && v <= t.free ? 254 : (v >= t.occupied ? 0 : 205));
     }
     f.write(row.data(), static_cast<std::streamsize>(row.size()));
@@ -216,7 +232,7 @@ bool saveMapServerFiles(const DenseMap& map, const std::string& base, const Save
   return writeFileAtomically(yaml, "image: " + yamlQuoted(baseName(pgm)) + "\n" + buf, error);
 }
 
-bool savePng(const DenseMap& map, const std::string& path,
+bool savePng(const OccupancyRows& map, const std::string& path,
              const std::vector<std::pair<double, double>>& trajectory, std::string* error) {
   const int w = map.width, h = map.height;
   // Trajectory cells by image row, so rows can be drawn one at a time.
@@ -227,12 +243,13 @@ bool savePng(const DenseMap& map, const std::string& path,
     if (x >= 0 && y >= 0 && x < w && y < h)
       marks[static_cast<size_t>(h - 1 - y)].push_back(x);
   }
+  std::vector<int8_t> cells(static_cast<size_t>(w));
   return writeRgbPng(
       path, w, h,
       [&](int row, uint8_t* px) {
-        const int y = h - 1 - row;  // top row = highest y
+        map.row(h - 1 - row, cells.data());  // top row = highest y
         for (int x = 0; x < w; ++x) {
-          const int v = map.occupancy[static_cast<size_t>(y) * w + x];
+          const int v = cells[x];
           const uint8_t g = v < 0 ? 205 : static_cast<uint8_t>(255 - (v * 255) / 100);
           px[3 * x] = px[3 * x + 1] = px[3 * x + 2] = g;
         }
@@ -263,6 +280,57 @@ bool saveRawGrid(const DenseMap& map, const std::string& path, std::string* erro
           static_cast<std::streamsize>(map.raw.size() * sizeof(uint16_t)));
   f.write(reinterpret_cast<const char*>(map.observed.data()),
           static_cast<std::streamsize>(map.observed.size()));
+  return file.commit(error);
+}
+
+bool saveRawGrid(const OccupancyGrid& grid, const std::string& path, std::string* error) {
+  // The box of the observed cells, from the tiles' observed bits.
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+  int bx0, by0, bx1, by1;
+  if (grid.bounds(&bx0, &by0, &bx1, &by1))
+    for (int y = by0; y <= by1; y += kTileSize)
+      for (int x = bx0; x <= bx1; x += kTileSize) {
+        const Tile* t = grid.tile(x, y);
+        if (!t)
+          continue;
+        for (int c = 0; c < kTileCells; ++c) {
+          if (!((t->observed[c >> 6] >> (c & 63)) & 1U))
+            continue;
+          const int cx = x + (c & kTileMask), cy = y + (c >> kTileBits);
+          if (x1 < x0) {
+            x0 = x1 = cx;
+            y0 = y1 = cy;
+          }
+          x0 = std::min(x0, cx);
+          y0 = std::min(y0, cy);
+          x1 = std::max(x1, cx);
+          y1 = std::max(y1, cy);
+        }
+      }
+  if (x1 < x0)
+    x0 = y0 = x1 = y1 = 0;  // nothing observed: one unknown cell at the origin
+  AtomicFile file(path);
+  if (!file.ok())
+    return fail(error, file.error());
+  std::ostream& f = file.stream();
+  const int32_t wh[2] = {x1 - x0 + 1, y1 - y0 + 1};
+  const double geo[3] = {grid.resolution(), x0 * grid.resolution(), y0 * grid.resolution()};
+  f.write("MINORGRID1", 10);
+  f.write(reinterpret_cast<const char*>(wh), sizeof(wh));
+  f.write(reinterpret_cast<const char*>(geo), sizeof(geo));
+  std::vector<uint16_t> raw(static_cast<size_t>(wh[0]));
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x)
+      raw[x - x0] = grid.observed(x, y) ? grid.value(x, y) : kCellUnknown;
+    f.write(reinterpret_cast<const char*>(raw.data()),
+            static_cast<std::streamsize>(raw.size() * sizeof(uint16_t)));
+  }
+  std::vector<uint8_t> seen(static_cast<size_t>(wh[0]));
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x)
+      seen[x - x0] = grid.observed(x, y) ? 1 : 0;
+    f.write(reinterpret_cast<const char*>(seen.data()), static_cast<std::streamsize>(seen.size()));
+  }
   return file.commit(error);
 }
 

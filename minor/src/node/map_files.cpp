@@ -38,7 +38,7 @@ std::string formatTrajectoryTum(const std::vector<StampedPose>& trajectory) {
   return out;
 }
 
-bool saveRenderedMap(const DenseMap& map, const std::string& base_in,
+bool saveRenderedMap(const OccupancyRows& map, const std::string& base_in,
                      const std::vector<std::pair<double, double>>& trajectory,
                      std::string* message) {
   const std::string base = expandHome(base_in);
@@ -57,7 +57,7 @@ bool saveRenderedMap(const DenseMap& map, const std::string& base_in,
   return true;
 }
 
-bool saveGridCopy(const DenseMap& grid, const std::string& base_in, std::string* message) {
+bool saveGridCopy(const OccupancyGrid& grid, const std::string& base_in, std::string* message) {
   std::string err;
   if (!saveRawGrid(grid, expandHome(base_in) + ".minorgrid", &err)) {
     *message = err;
@@ -66,7 +66,7 @@ bool saveGridCopy(const DenseMap& grid, const std::string& base_in, std::string*
   return true;
 }
 
-bool saveMapFiles(const DenseMap& map, const DenseMap& grid, const std::string& base,
+bool saveMapFiles(const OccupancyRows& map, const OccupancyGrid& grid, const std::string& base,
                   const std::vector<std::pair<double, double>>& trajectory, std::string* message) {
   return saveRenderedMap(map, base, trajectory, message) && saveGridCopy(grid, base, message);
 }

@@ -20,16 +20,16 @@ std::string formatTrajectoryCsv(const std::vector<StampedPose>& trajectory);
 std::string formatTrajectoryTum(const std::vector<StampedPose>& trajectory);
 
 /// Writes base.pgm, base.yaml and base.png (with the trajectory drawn, if given)
-/// of the rendered `map`, and base.minorgrid of TinySLAM's `grid`; creates the
-/// parent folder. `message` says what was written or what failed.
-bool saveMapFiles(const DenseMap& map, const DenseMap& grid, const std::string& base,
+/// of the rendered `map`, and base.minorgrid of TinySLAM's `grid`, each file
+/// streamed row by row and renamed into place; creates the parent folder.
+/// `message` says what was written or what failed.
+bool saveMapFiles(const OccupancyRows& map, const OccupancyGrid& grid, const std::string& base,
                   const std::vector<std::pair<double, double>>& trajectory, std::string* message);
 
-/// The two halves of saveMapFiles, for callers that free one map before making the
-/// other: base.pgm + base.yaml + base.png, and base.minorgrid.
-bool saveRenderedMap(const DenseMap& map, const std::string& base,
+/// The two halves of saveMapFiles: base.pgm + base.yaml + base.png, and base.minorgrid.
+bool saveRenderedMap(const OccupancyRows& map, const std::string& base,
                      const std::vector<std::pair<double, double>>& trajectory,
                      std::string* message);
-bool saveGridCopy(const DenseMap& grid, const std::string& base, std::string* message);
+bool saveGridCopy(const OccupancyGrid& grid, const std::string& base, std::string* message);
 
 }  // namespace minor

@@ -18,6 +18,7 @@
 
 #include "map_files.h"
 #include "minor/atomic_file.h"
+#include "minor/map_renderer.h"
 
 namespace minor {
 
@@ -164,11 +165,12 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
   for (const auto& p : traj)
     xy.emplace_back(p.pose.x, p.pose.y);
   std::string message;
-  // One dense map at a time: the rendered one, written and freed, then the grid.
+  // Cast once into tiles and streamed into the files: no dense copy of the map.
+  MapRenderer renderer(params_.slam.resolution, renderOptions(params_));
+  renderer.sync(pf.bestScans());
+
   const bool saved =
-      saveRenderedMap(renderMap(pf.bestScans(), params_.slam.resolution, renderOptions(params_)),
-                      out_dir + "/map", xy, &message) &&
-      saveGridCopy(exportGrid(pf.best().map), out_dir + "/map", &message);
+      saveMapFiles(occupancyRows(renderer.grid()), pf.best().map, out_dir + "/map", xy, &message);
   if (!saved) {
     *error = message;
     return false;

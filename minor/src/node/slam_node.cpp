@@ -43,6 +43,7 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
     : nh_(nh),
       pnh_(pnh),
       params_(params),
+      renderer_(params.slam.resolution, renderOptions(params)),
       tf_buffer_(ros::Duration(30.0)),
       tf_listener_(tf_buffer_),
       processor_(params, ScanProcessor::TimeJumps::kFromClock) {
@@ -304,15 +305,19 @@ void SlamNode::publishCloud(const ros::Time& stamp) {
 
 // --- render thread ---
 
-bool SlamNode::renderMap(nav_msgs::OccupancyGrid* map) {
+void SlamNode::syncRender() {
   std::vector<PosedScan> scans;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     scans = processor_.filter().bestScans();
   }
-  // Rendered outside the lock: the scans are shared, immutable, and kept alive here.
-  const DenseMap dense = minor::renderMap(scans, params_.slam.resolution, render_options_);
-  toOccupancyGrid(dense, map);
+  // Outside the lock: the scans are shared, immutable, and kept alive here.
+  renderer_.sync(scans);
+}
+
+bool SlamNode::renderMap(nav_msgs::OccupancyGrid* map) {
+  syncRender();
+  toOccupancyGrid(renderer_.image(), map);
   map->header.frame_id = params_.map_frame;
   map->header.stamp = ros::Time::now();
   map->info.map_load_time = map->header.stamp;
@@ -346,31 +351,32 @@ void SlamNode::onMapTimer(const ros::TimerEvent&) {
       return;
     map_changed_ = false;  // only publication clears it, so dynamic_map never starves /map
   }
+  const ros::WallTime start = ros::WallTime::now();
   nav_msgs::OccupancyGrid map;
   renderMap(&map);
   map_pub_.publish(map);
   metadata_pub_.publish(map.info);
+  std::lock_guard<std::mutex> lock(render_stats_mutex_);
+  map_update_times_.add((ros::WallTime::now() - start).toSec());
   // Latched, and sent whether or not anyone listens now: late subscribers get it.
   publishTrajectory();
 }
 
 bool SlamNode::saveMap(std::string* message) {
-  std::vector<PosedScan> scans;
-  DenseMap grid;
-  std::vector<std::pair<double, double>> path;
+  OccupancyGrid grid;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     if (!processor_.filter().initialized()) {
       *message = "no map yet: no scan has been processed";
       return false;
     }
-    scans = processor_.filter().bestScans();
-    grid = exportGrid(processor_.filter().best().map);
+    grid = processor_.filter().best().map;  // shares the tiles: no cells are copied
   }
-  for (const PosedScan& s : scans)
+  syncRender();
+  std::vector<std::pair<double, double>> path;
+  for (const PosedScan& s : renderer_.cast())
     path.emplace_back(s.pose.x, s.pose.y);
-  return saveMapFiles(minor::renderMap(scans, params_.slam.resolution, render_options_), grid,
-                      params_.map_file, path, message);
+  return saveMapFiles(occupancyRows(renderer_.grid()), grid, params_.map_file, path, message);
 }
 
 bool SlamNode::saveTrajectory(std::string* message) {
@@ -558,6 +564,11 @@ void SlamNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("particles", pf.particles().size());
   stat.add("using odometry", processor_.usingOdom());
   stat.add("base frame", processor_.params().base_frame);
+  {
+    std::lock_guard<std::mutex> render(render_stats_mutex_);
+    stat.add("map update time p50 (s)", map_update_times_.quantile(0.5));
+    stat.add("map update time max (s)", map_update_times_.quantile(1.0));
+  }
   stat.add("map tiles (all particles)", tiles);
   stat.add("map memory upper bound (MB)", tiles * sizeof(Tile) / 1e6);
 }

@@ -26,6 +26,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "latency_window.h"
+#include "minor/map_renderer.h"
 #include "scan_processor.h"
 
 namespace minor {
@@ -55,6 +56,8 @@ class SlamNode {
   void handleScan(const sensor_msgs::LaserScan& scan);
   // Render thread.
   void onMapTimer(const ros::TimerEvent&);
+  /// Brings the render up to date with the best history (render thread only).
+  void syncRender();
   bool renderMap(nav_msgs::OccupancyGrid* map);
   void publishTrajectory();
   bool dynamicMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Response& res);
@@ -73,6 +76,11 @@ class SlamNode {
 
   ros::NodeHandle nh_, pnh_;
   NodeParams params_;
+
+  // The render thread's own: the map drawn so far, updated where it changed.
+  MapRenderer renderer_;
+  std::mutex render_stats_mutex_;  // map_update_times_, read by diagnostics
+  LatencyWindow map_update_times_{200};
 
   // Each queue has its own spinner thread (the main one is ros::spin's).
   ros::CallbackQueue receive_queue_, render_queue_;

@@ -206,7 +206,7 @@ TEST(Hardening, AMapWhoseYamlCannotBeWrittenIsReportedAsFailed) {
   // The 2x2 PGM (about 50 bytes) fits, the YAML (about 150) does not.
   const int status = withFileSizeLimit(100, [&] {
     std::string e;
-    return saveMapServerFiles(m, base, SaveThresholds(), &e);
+    return saveMapServerFiles(occupancyRows(m), base, SaveThresholds(), &e);
   });
   EXPECT_EQ(status, 1);
 }
@@ -218,7 +218,7 @@ TEST(Hardening, MapFileNamesThatYamlWouldMisreadAreQuoted) {
   m.occupancy = {0};
   const std::string base = ::testing::TempDir() + "run #3: \"final\" map";
   std::string err;
-  ASSERT_TRUE(saveMapServerFiles(m, base, SaveThresholds(), &err)) << err;
+  ASSERT_TRUE(saveMapServerFiles(occupancyRows(m), base, SaveThresholds(), &err)) << err;
   const std::string yaml = readFile(base + ".yaml");
   EXPECT_EQ(yaml.substr(0, yaml.find('\n')), "image: \"run #3: \\\"final\\\" map.pgm\"");
 }

@@ -31,6 +31,18 @@ DenseMap smallMap() {
   return m;
 }
 
+// TinySLAM's grid with the same observed cells: cell (-20 + x, 10 + y) is
+// smallMap()'s (x, y) at 0.05 m.
+OccupancyGrid smallGrid() {
+  OccupancyGrid g(0.05);
+  const DenseMap m = smallMap();
+  for (int y = 0; y < m.height; ++y)
+    for (int x = 0; x < m.width; ++x)
+      if (m.observed[y * m.width + x])
+        *g.mutableCell(-20 + x, 10 + y) = m.raw[y * m.width + x];
+  return g;
+}
+
 }  // namespace
 
 TEST(MapFiles, WritesMapServerFilesPngAndGridIntoANewFolder) {
@@ -38,7 +50,9 @@ TEST(MapFiles, WritesMapServerFilesPngAndGridIntoANewFolder) {
   std::filesystem::remove_all(::testing::TempDir() + "minor_map_files");
   const std::string base = dir + "/map";
   std::string message;
-  ASSERT_TRUE(saveMapFiles(smallMap(), smallMap(), base, {{-0.95, 0.55}}, &message)) << message;
+  const DenseMap map = smallMap();
+  ASSERT_TRUE(saveMapFiles(occupancyRows(map), smallGrid(), base, {{-0.95, 0.55}}, &message))
+      << message;
   EXPECT_NE(message.find("3x2 cells"), std::string::npos) << message;
 
   // PGM: top row first; 254 free (<= 25 %), 0 occupied (>= 65 %), 205 unknown.
@@ -63,17 +77,21 @@ TEST(MapFiles, WritesMapServerFilesPngAndGridIntoANewFolder) {
   ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
 
+  // The grid file holds the observed cells' box of TinySLAM's values, lossless.
   DenseMap grid;
   std::string err;
   ASSERT_TRUE(loadRawGrid(base + ".minorgrid", &grid, &err)) << err;
-  EXPECT_EQ(grid.raw, smallMap().raw);
-  EXPECT_EQ(grid.observed, smallMap().observed);
   EXPECT_EQ(grid.width, 3);
+  EXPECT_EQ(grid.height, 2);
+  EXPECT_DOUBLE_EQ(grid.origin_x, -1.0);
   EXPECT_DOUBLE_EQ(grid.origin_y, 0.5);
+  EXPECT_EQ(grid.raw, (std::vector<uint16_t>{65535, 0, 32768, 49151, 22937, 32768}));
+  EXPECT_EQ(grid.observed, (std::vector<uint8_t>{1, 1, 0, 1, 1, 1}));
 }
 
 TEST(MapFiles, AFolderThatCannotBeWrittenIsAnError) {
   std::string message;
-  EXPECT_FALSE(saveMapFiles(smallMap(), smallMap(), "/proc/minor/map", {}, &message));
+  const DenseMap map = smallMap();
+  EXPECT_FALSE(saveMapFiles(occupancyRows(map), smallGrid(), "/proc/minor/map", {}, &message));
   EXPECT_FALSE(message.empty());
 }

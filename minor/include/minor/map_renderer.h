@@ -1,0 +1,47 @@
+// The map users see, kept up to date with the best particle's history as the run
+// goes: each scan is cast once and re-cast only when its pose changes (another
+// lineage became the best, or an optimisation moved it), and the dense image an
+// OccupancyGrid message carries is recomputed only where the counts changed. The
+// cost of an update follows what is new, not the size of the map.
+#pragma once
+
+#include <vector>
+
+#include "minor/map_export.h"
+#include "minor/render_grid.h"
+#include "minor/trajectory_map.h"
+
+namespace minor {
+
+class MapRenderer {
+ public:
+  MapRenderer(double resolution, const RenderOptions& options);
+
+  struct SyncStats {
+    size_t cast = 0;     // scans cast (new ones and moved ones)
+    size_t removed = 0;  // casts taken back (moved or no longer in the history)
+  };
+  /// Makes the render show `scans` (the best history, oldest first): a scan that
+  /// is already cast from the same pose stays as it is, any other is (re-)cast.
+  SyncStats sync(const std::vector<PosedScan>& scans);
+
+  const RenderGrid& grid() const { return grid_; }
+  /// Occupancy over every cell reached, with slack around it so that it grows
+  /// rarely; brought up to date where the counts changed since the last call.
+  const DenseMap& image();
+  /// The scans cast, with the poses they were cast from (oldest first).
+  const std::vector<PosedScan>& cast() const { return cast_; }
+  size_t bytes() const;
+  void clear();
+
+ private:
+  void growImage(int x0, int y0, int x1, int y1);
+  void refresh(int x0, int y0, int x1, int y1);
+
+  RenderGrid grid_;
+  std::vector<PosedScan> cast_;
+  DenseMap image_;
+  int image_x0_ = 0, image_y0_ = 0;  // the cell at image_'s (0, 0)
+};
+
+}  // namespace minor
