@@ -26,8 +26,13 @@ class MapRenderer {
   SyncStats sync(const std::vector<PosedScan>& scans);
 
   const RenderGrid& grid() const { return grid_; }
-  /// Occupancy over every cell reached, with slack around it so that it grows
-  /// rarely; brought up to date where the counts changed since the last call.
+  /// The map over the cells reached (plus the margin), row by row, read from an
+  /// image that is brought up to date where the counts changed: what the
+  /// OccupancyGrid message and the map files carry, the same box for both.
+  /// Valid until the next sync().
+  OccupancyRows rows();
+  /// The image itself: occupancy with slack around the cells reached, so that it
+  /// grows rarely (cells outside them are -1).
   const DenseMap& image();
   /// The scans cast, with the poses they were cast from (oldest first).
   const std::vector<PosedScan>& cast() const { return cast_; }

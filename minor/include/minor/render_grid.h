@@ -45,11 +45,10 @@ class RenderGrid {
   /// Occupancy of cells [x0, x0 + n) of row y.
   void row(int y, int x0, int n, int8_t* out) const;
 
-  /// Inclusive cell bounds of the cells reached; false when nothing was.
+  /// Inclusive cell bounds of the cells reached; false when nothing was. Kept
+  /// as rays are cast, so cheap unless scans were removed since the last call
+  /// (then every tile is looked at once).
   bool bounds(int* x0, int* y0, int* x1, int* y1) const;
-  /// A box that holds every cell reached since the last clear() (it only grows,
-  /// so it may be larger than bounds() after removals); cheap, kept as rays go.
-  bool reachedBox(int* x0, int* y0, int* x1, int* y1) const;
 
   /// The tiles whose counts changed since the last call, in tile coordinates.
   std::vector<std::pair<int, int>> takeChanged();
@@ -71,7 +70,10 @@ class RenderGrid {
   TileArray<std::unique_ptr<RenderTile>> tiles_;
   TileArray<char> changed_;  // non-zero where a tile changed since takeChanged()
   std::vector<std::pair<int, int>> changed_list_;
-  int reach_x0_ = 0, reach_y0_ = 0, reach_x1_ = -1, reach_y1_ = -1;
+  // The box of the cells reached, grown as rays go; after a removal it may be too
+  // large until bounds() recomputes it.
+  mutable int reach_x0_ = 0, reach_y0_ = 0, reach_x1_ = -1, reach_y1_ = -1;
+  mutable bool reach_stale_ = false;
 };
 
 /// A dense box of occupancy over a grid's reached cells (plus options.margin):

@@ -95,9 +95,34 @@ void MapRenderer::refresh(int x0, int y0, int x1, int y1) {
         &image_.occupancy[static_cast<size_t>(y - image_y0_) * image_.width + (x0 - image_x0_)]);
 }
 
+OccupancyRows MapRenderer::rows() {
+  image();
+  OccupancyRows rows;
+  rows.resolution = grid_.resolution();
+  int x0, y0, x1, y1;
+  if (!grid_.bounds(&x0, &y0, &x1, &y1)) {
+    rows.width = rows.height = 1;
+    rows.row = [](int, int8_t* out) { out[0] = -1; };
+    return rows;
+  }
+  const int m = grid_.options().margin;
+  x0 -= m;
+  y0 -= m;
+  rows.width = x1 + m - x0 + 1;
+  rows.height = y1 + m - y0 + 1;
+  rows.origin_x = x0 * rows.resolution;
+  rows.origin_y = y0 * rows.resolution;
+  const int dx = x0 - image_x0_, dy = y0 - image_y0_, width = rows.width;
+  const DenseMap* image = &image_;
+  rows.row = [image, dx, dy, width](int y, int8_t* out) {
+    std::copy_n(&image->occupancy[static_cast<size_t>(y + dy) * image->width + dx], width, out);
+  };
+  return rows;
+}
+
 const DenseMap& MapRenderer::image() {
   int x0, y0, x1, y1;
-  if (grid_.reachedBox(&x0, &y0, &x1, &y1)) {
+  if (grid_.bounds(&x0, &y0, &x1, &y1)) {
     const int m = grid_.options().margin;
     if (image_.width == 0 || x0 - m < image_x0_ || y0 - m < image_y0_ ||
         x1 + m >= image_x0_ + image_.width || y1 + m >= image_y0_ + image_.height)

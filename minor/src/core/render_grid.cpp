@@ -50,8 +50,12 @@ void RenderGrid::cast(const Pose2D& pose, const CompactScan& scan, int sign) {
   const Point2D o = pose.transform({scan.origin_x, scan.origin_y});
   if (!inside(o))
     return;
+  if (sign < 0)
+    reach_stale_ = true;
   const int ox = cellOf(o.x, inv_resolution_), oy = cellOf(o.y, inv_resolution_);
   auto reach = [&](int x, int y) {
+    if (sign < 0)
+      return;
     if (reach_x1_ < reach_x0_) {
       reach_x0_ = reach_x1_ = x;
       reach_y0_ = reach_y1_ = y;
@@ -141,27 +145,28 @@ void RenderGrid::row(int y, int x0, int n, int8_t* out) const {
 }
 
 bool RenderGrid::bounds(int* x0, int* y0, int* x1, int* y1) const {
-  bool any = false;
-  tiles_.forEach([&](int tx, int ty, const std::unique_ptr<RenderTile>& t) {
-    for (int c = 0; c < kTileCells; ++c) {
-      if (t->visits[c] == 0)
-        continue;
-      const int x = (tx << kTileBits) | (c & kTileMask), y = (ty << kTileBits) | (c >> kTileBits);
-      if (!any) {
-        *x0 = *x1 = x;
-        *y0 = *y1 = y;
-        any = true;
+  if (reach_stale_) {
+    reach_stale_ = false;
+    reach_x0_ = reach_y0_ = 0;
+    reach_x1_ = reach_y1_ = -1;
+    bool any = false;
+    tiles_.forEach([&](int tx, int ty, const std::unique_ptr<RenderTile>& t) {
+      for (int c = 0; c < kTileCells; ++c) {
+        if (t->visits[c] == 0)
+          continue;
+        const int x = (tx << kTileBits) | (c & kTileMask), y = (ty << kTileBits) | (c >> kTileBits);
+        if (!any) {
+          reach_x0_ = reach_x1_ = x;
+          reach_y0_ = reach_y1_ = y;
+          any = true;
+        }
+        reach_x0_ = std::min(reach_x0_, x);
+        reach_y0_ = std::min(reach_y0_, y);
+        reach_x1_ = std::max(reach_x1_, x);
+        reach_y1_ = std::max(reach_y1_, y);
       }
-      *x0 = std::min(*x0, x);
-      *y0 = std::min(*y0, y);
-      *x1 = std::max(*x1, x);
-      *y1 = std::max(*y1, y);
-    }
-  });
-  return any;
-}
-
-bool RenderGrid::reachedBox(int* x0, int* y0, int* x1, int* y1) const {
+    });
+  }
   if (reach_x1_ < reach_x0_)
     return false;
   *x0 = reach_x0_;
@@ -192,6 +197,7 @@ size_t RenderGrid::bytes() const {
 void RenderGrid::clear() {
   reach_x0_ = reach_y0_ = 0;
   reach_x1_ = reach_y1_ = -1;
+  reach_stale_ = false;
   tiles_.clear();
   changed_.clear();
   changed_list_.clear();

@@ -27,5 +27,6 @@ geometry_msgs::Pose toPose(const Pose2D& p);
 
 /// Fills info and data of an OccupancyGrid (header left to the caller).
 void toOccupancyGrid(const DenseMap& map, nav_msgs::OccupancyGrid* msg);
+void toOccupancyGrid(const OccupancyRows& map, nav_msgs::OccupancyGrid* msg);
 
 }  // namespace minor

@@ -317,7 +317,7 @@ void SlamNode::syncRender() {
 
 bool SlamNode::renderMap(nav_msgs::OccupancyGrid* map) {
   syncRender();
-  toOccupancyGrid(renderer_.image(), map);
+  toOccupancyGrid(renderer_.rows(), map);
   map->header.frame_id = params_.map_frame;
   map->header.stamp = ros::Time::now();
   map->info.map_load_time = map->header.stamp;
@@ -376,7 +376,8 @@ bool SlamNode::saveMap(std::string* message) {
   std::vector<std::pair<double, double>> path;
   for (const PosedScan& s : renderer_.cast())
     path.emplace_back(s.pose.x, s.pose.y);
-  return saveMapFiles(occupancyRows(renderer_.grid()), grid, params_.map_file, path, message);
+  // The very map /map carries.
+  return saveMapFiles(renderer_.rows(), grid, params_.map_file, path, message);
 }
 
 bool SlamNode::saveTrajectory(std::string* message) {

@@ -145,6 +145,28 @@ void expectSameCells(const DenseMap& big, const DenseMap& small, const char* wha
   EXPECT_GT(known, 5000u) << what;
 }
 
+// What a message or a file gets from the renderer.
+DenseMap materialize(const OccupancyRows& rows) {
+  DenseMap m;
+  m.width = rows.width;
+  m.height = rows.height;
+  m.resolution = rows.resolution;
+  m.origin_x = rows.origin_x;
+  m.origin_y = rows.origin_y;
+  m.occupancy.resize(static_cast<size_t>(m.width) * m.height);
+  for (int y = 0; y < m.height; ++y)
+    rows.row(y, &m.occupancy[static_cast<size_t>(y) * m.width]);
+  return m;
+}
+
+void expectSameMap(const DenseMap& a, const DenseMap& b, const char* what) {
+  EXPECT_EQ(a.width, b.width) << what;
+  EXPECT_EQ(a.height, b.height) << what;
+  EXPECT_DOUBLE_EQ(a.origin_x, b.origin_x) << what;
+  EXPECT_DOUBLE_EQ(a.origin_y, b.origin_y) << what;
+  EXPECT_EQ(a.occupancy, b.occupancy) << what;
+}
+
 }  // namespace
 
 TEST(MapRenderer, TiledRenderEqualsTheDenseRenderCellForCell) {
@@ -178,6 +200,7 @@ TEST(MapRenderer, IncrementalRenderEqualsAFullReRender) {
   const DenseMap full = renderMap(all, 0.05);
   EXPECT_EQ(denseOccupancy(r.grid()).occupancy, full.occupancy);
   expectSameCells(r.image(), full, "image after new scans");
+  expectSameMap(materialize(r.rows()), full, "rows after new scans");
 }
 
 // What an optimisation or a change of best lineage does: the later half of the
@@ -194,6 +217,7 @@ TEST(MapRenderer, MovedScansAreReCastAndOnlyThey) {
   EXPECT_EQ(s.removed, 60u);
   EXPECT_EQ(s.cast, 60u);
   expectSameCells(r.image(), renderMap(after, 0.05), "image after moved scans");
+  expectSameMap(materialize(r.rows()), renderMap(after, 0.05), "rows after moved scans");
   EXPECT_EQ(denseOccupancy(r.grid()).occupancy, renderMap(after, 0.05).occupancy);
   // A shorter history (another lineage, fewer updates) drops the rest.
   const std::vector<PosedScan> shorter(after.begin(), after.begin() + 80);
@@ -201,6 +225,7 @@ TEST(MapRenderer, MovedScansAreReCastAndOnlyThey) {
   EXPECT_EQ(s2.removed, 40u);
   EXPECT_EQ(s2.cast, 0u);
   expectSameCells(r.image(), renderMap(shorter, 0.05), "image after a shorter history");
+  expectSameMap(materialize(r.rows()), renderMap(shorter, 0.05), "rows after a shorter history");
 }
 
 TEST(MapRenderer, AnEmptyHistoryEmptiesTheImage) {
