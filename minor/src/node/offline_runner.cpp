@@ -1,6 +1,7 @@
 #include "offline_runner.h"
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -58,6 +59,7 @@ void OfflineRunner::processScan(const sensor_msgs::LaserScan& scan) {
     processor_ = std::make_unique<ScanProcessor>(params_, ScanProcessor::TimeJumps::kFromStamps);
   }
   ++counts_.scans;
+  showProgress(false);
   const double t = scan.header.stamp.toSec();
   if (counts_.first_stamp < 0)
     counts_.first_stamp = t;
@@ -144,13 +146,48 @@ bool OfflineRunner::playBag(const std::string& path, const std::string& scan_top
   return true;
 }
 
+void OfflineRunner::showProgress(bool last) {
+  if (progress_ == Progress::kQuiet || (progress_ == Progress::kAuto && !terminal_))
+    return;
+  const auto now = std::chrono::steady_clock::now();
+  const double period = progress_ == Progress::kLines ? 10.0 : 2.0;
+  if (!last && std::chrono::duration<double>(now - last_progress_).count() < period)
+    return;
+  last_progress_ = now;
+  const double wall = std::chrono::duration<double>(now - start_).count();
+  const double data =
+      counts_.first_stamp >= 0 ? counts_.last_stamp - counts_.first_stamp : 0.0;  // s of the log
+  char line[200];
+  std::snprintf(line, sizeof(line),
+                "slam_offline: %zu of %zu scans (%.0f %%), %.0f s of data, %.0f scans/s, %.0fx "
+                "real time, %.0f MB",
+                counts_.scans, total_scans_,
+                total_scans_ ? 100.0 * counts_.scans / total_scans_ : 0.0, data,
+                counts_.scans / std::max(wall, 1e-9), data / std::max(wall, 1e-9), peakRssMb());
+  if (progress_ == Progress::kLines)
+    std::cerr << line << "\n";
+  else
+    std::cerr << "\r" << line << "\033[K" << (last ? "\n" : "") << std::flush;
+}
+
 bool OfflineRunner::play(const std::vector<std::string>& bags, const std::string& scan_topic,
                          std::string* error) {
-  const auto start = std::chrono::steady_clock::now();
+  start_ = last_progress_ = std::chrono::steady_clock::now();
+  terminal_ = isatty(STDERR_FILENO);
+  // The number of scans, for the progress line (the bags' index knows it).
+  for (const std::string& path : bags) {
+    try {
+      rosbag::Bag bag(path, rosbag::bagmode::Read);
+      total_scans_ += rosbag::View(bag, rosbag::TopicQuery(scan_topic)).size();
+    } catch (const rosbag::BagException&) {
+      // playBag says what is wrong with it
+    }
+  }
   for (const std::string& path : bags)
     if (!playBag(path, scan_topic, error))
       return false;
-  wall_time_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  wall_time_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  showProgress(true);
   return true;
 }
 

@@ -28,6 +28,14 @@ class OfflineRunner {
   explicit OfflineRunner(const NodeParams& params);
   ~OfflineRunner();
 
+  /// How progress is shown on stderr while play() runs.
+  enum class Progress {
+    kAuto,    // a line rewritten every 2 s when stderr is a terminal, else nothing
+    kLines,   // a new line every 10 s, for logs of long runs
+    kQuiet,
+  };
+  void setProgress(Progress p) { progress_ = p; }
+
   /// Plays every bag, in order, into one run. Returns false with a message when
   /// a bag cannot be read or lacks the scan topic or tf.
   bool play(const std::vector<std::string>& bags, const std::string& scan_topic,
@@ -47,6 +55,7 @@ class OfflineRunner {
 
  private:
   void processScan(const sensor_msgs::LaserScan& scan);
+  void showProgress(bool last);
   bool playBag(const std::string& path, const std::string& scan_topic, std::string* error);
 
   NodeParams params_;
@@ -54,6 +63,10 @@ class OfflineRunner {
   std::unique_ptr<ScanProcessor> processor_;
   OfflineCounts counts_;
   double wall_time_ = 0.0;
+  Progress progress_ = Progress::kAuto;
+  bool terminal_ = false;
+  size_t total_scans_ = 0;
+  std::chrono::steady_clock::time_point start_, last_progress_;
 };
 
 /// Creates `out_dir` and checks that a file can be written into it.

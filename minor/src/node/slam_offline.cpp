@@ -3,7 +3,7 @@
 // and writes the map, the trajectory and a summary.
 //
 //   slam_offline --bag FILE [--bag FILE ...] --out DIR [--params FILE.yaml]
-//                [--scan-topic /scan] [_name:=value ...]
+//                [--scan-topic /scan] [--progress | --quiet] [_name:=value ...]
 //   slam_offline --print-params | --print-params-markdown
 #include <iostream>
 #include <string>
@@ -17,7 +17,9 @@ namespace {
 
 void usage() {
   std::cerr << "usage: slam_offline --bag FILE [--bag FILE ...] --out DIR [--params FILE.yaml]\n"
-               "                    [--scan-topic /scan] [_name:=value ...]\n"
+               "                    [--scan-topic /scan] [--progress | --quiet] [_name:=value ...]\n"
+               "  --progress  a progress line every 10 s (on a terminal: rewritten every 2 s)\n"
+               "  --quiet     no progress line\n"
                "       slam_offline --print-params | --print-params-markdown\n";
 }
 
@@ -26,6 +28,7 @@ struct Arguments {
   std::string out_dir, params_file, scan_topic = "/scan";
   std::vector<std::pair<std::string, std::string>> overrides;
   bool print_params = false, print_markdown = false, help = false;
+  minor::OfflineRunner::Progress progress = minor::OfflineRunner::Progress::kAuto;
 };
 
 // Returns false (after saying why) on an argument it does not know.
@@ -54,6 +57,10 @@ bool parseArguments(int argc, char** argv, Arguments* args) {
     } else if (a == "--scan-topic") {
       if (!next("a topic", &args->scan_topic))
         return false;
+    } else if (a == "--progress") {
+      args->progress = minor::OfflineRunner::Progress::kLines;
+    } else if (a == "--quiet") {
+      args->progress = minor::OfflineRunner::Progress::kQuiet;
     } else if (a == "--print-params") {
       args->print_params = true;
     } else if (a == "--print-params-markdown") {
@@ -123,6 +130,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   minor::OfflineRunner runner(params);
+  runner.setProgress(args.progress);
   if (!runner.play(args.bags, args.scan_topic, &error)) {
     std::cerr << "slam_offline: " << error << "\n";
     return 2;
