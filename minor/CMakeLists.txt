@@ -62,6 +62,9 @@ target_link_libraries(${PROJECT_NAME}_core Threads::Threads)
 add_executable(benchmark_core src/benchmark/benchmark_core.cpp)
 target_include_directories(benchmark_core PRIVATE test/support)
 target_link_libraries(benchmark_core ${PROJECT_NAME}_core)
+add_executable(benchmark_building src/benchmark/benchmark_building.cpp)
+target_include_directories(benchmark_building PRIVATE test/support)
+target_link_libraries(benchmark_building ${PROJECT_NAME}_core)
 
 # --- the ROS shell: message conversion, parameters, the node, the offline runner ---
 add_library(${PROJECT_NAME}_ros
@@ -83,7 +86,7 @@ target_link_libraries(slam_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 add_executable(slam_offline src/node/slam_offline.cpp)
 target_link_libraries(slam_offline ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
-install(TARGETS benchmark_core ${PROJECT_NAME}_core ${PROJECT_NAME}_ros slam_node slam_offline
+install(TARGETS benchmark_building benchmark_core ${PROJECT_NAME}_core ${PROJECT_NAME}_ros slam_node slam_offline
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

@@ -36,6 +36,7 @@ minimum_travel_heading: 0.2
 track_skipped_scans: true
 max_odom_speed: 10
 max_odom_turn_rate: 10
+map_share_distance: 150
 occupied_threshold: 0.25
 occupied_peak_fraction: 0.4
 occupied_peak_radius: 2

@@ -205,16 +205,28 @@ class SlamNodeCheck(unittest.TestCase):
             self.assertTrue(os.path.isfile(self.map_file + ext), "missing " + self.map_file + ext)
             self.assertGreater(os.path.getsize(self.map_file + ext), 0)
         loaded = load_map(self.map_file + ".yaml")
-        self.assertEqual(loaded.shape, (info.height, info.width))
         self.assertAlmostEqual(loaded.resolution, info.resolution, places=5)
-        self.assertAlmostEqual(loaded.origin[0], info.origin.position.x, places=4)
-        self.assertAlmostEqual(loaded.origin[1], info.origin.position.y, places=4)
-        # map_saver's trinary thresholds (65 / 25), read back as map_server does.
+        # /map carries slack around the cells reached (so that it grows rarely);
+        # the file holds exactly those cells. Same cells at the same places.
+        dx = int(round((loaded.origin[0] - info.origin.position.x) / info.resolution))
+        dy = int(round((loaded.origin[1] - info.origin.position.y) / info.resolution))
+        h, w = loaded.shape
+        self.assertTrue(0 <= dx and 0 <= dy and dx + w <= info.width and dy + h <= info.height,
+                        "the saved map (%dx%d at %d, %d) is not inside /map (%dx%d)"
+                        % (w, h, dx, dy, info.width, info.height))
         grid2d = data.reshape(info.height, info.width)
-        expected = np.where(grid2d >= 65, 100, np.where((grid2d >= 0) & (grid2d <= 25), 0, -1))
+        inside = grid2d[dy:dy + h, dx:dx + w]
+        outside = grid2d.copy()
+        outside[dy:dy + h, dx:dx + w] = -1
+        self.assertFalse(np.any(outside >= 0), "/map knows cells the saved map left out")
+        # map_saver's trinary thresholds (65 / 25), read back as map_server does.
+        expected = np.where(inside >= 65, 100, np.where((inside >= 0) & (inside <= 25), 0, -1))
         self.assertTrue(np.array_equal(loaded.occupancy, expected),
                         "saved map differs from /map in %d cells"
                         % np.count_nonzero(loaded.occupancy != expected))
+        # And it is tight: its border rows and columns hold cells the laser reached.
+        self.assertTrue(np.any(loaded.occupancy[1, :] >= 0) and np.any(loaded.occupancy[-2, :] >= 0))
+        self.assertTrue(np.any(loaded.occupancy[:, 1] >= 0) and np.any(loaded.occupancy[:, -2] >= 0))
 
     def test_4_pause_and_resume(self):
         self.particles.wait_count(0)

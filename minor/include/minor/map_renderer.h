@@ -26,14 +26,13 @@ class MapRenderer {
   SyncStats sync(const std::vector<PosedScan>& scans);
 
   const RenderGrid& grid() const { return grid_; }
-  /// The map over the cells reached (plus the margin), row by row, read from an
-  /// image that is brought up to date where the counts changed: what the
-  /// OccupancyGrid message and the map files carry, the same box for both.
-  /// Valid until the next sync().
-  OccupancyRows rows();
-  /// The image itself: occupancy with slack around the cells reached, so that it
-  /// grows rarely (cells outside them are -1).
+  /// Occupancy over the cells reached, with slack around them so that it grows
+  /// rarely (cells outside them are -1): what the OccupancyGrid message carries,
+  /// brought up to date where the counts changed since the last call.
   const DenseMap& image();
+  /// The image's cells, to be swapped into a message and back without a copy
+  /// (call image() first; give the vector back unchanged in size).
+  std::vector<int8_t>& imageCells() { return image_.occupancy; }
   /// The scans cast, with the poses they were cast from (oldest first).
   const std::vector<PosedScan>& cast() const { return cast_; }
   size_t bytes() const;

@@ -123,6 +123,10 @@ class OccupancyGrid {
 
   void clear();
 
+  /// Takes `from`'s tiles (shared, not copied) wherever their centre lies farther
+  /// than `radius` (m) from (x, y). Returns how many tiles it took.
+  size_t adoptFarTiles(const OccupancyGrid& from, double x, double y, double radius);
+
   const Tile* tile(int cx, int cy) const {
     const std::shared_ptr<Tile>* t = tiles_.find(cx >> kTileBits, cy >> kTileBits);
     return t ? t->get() : nullptr;

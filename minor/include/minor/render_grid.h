@@ -49,9 +49,18 @@ class RenderGrid {
   /// as rays are cast, so cheap unless scans were removed since the last call
   /// (then every tile is looked at once).
   bool bounds(int* x0, int* y0, int* x1, int* y1) const;
+  /// A box that holds every cell reached since the last clear(): bounds() as
+  /// long as nothing was removed, possibly larger after; always cheap.
+  bool reachedBox(int* x0, int* y0, int* x1, int* y1) const;
 
   /// The tiles whose counts changed since the last call, in tile coordinates.
   std::vector<std::pair<int, int>> takeChanged();
+
+  /// Calls f(tx, ty) for every tile held.
+  template <typename F>
+  void forEachTile(F&& f) const {
+    tiles_.forEach([&](int tx, int ty, const std::unique_ptr<RenderTile>&) { f(tx, ty); });
+  }
 
   size_t tileCount() const;
   size_t bytes() const;

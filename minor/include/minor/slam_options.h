@@ -65,6 +65,10 @@ struct SlamOptions {
   /// so that the jump is neither mapped nor followed.
   double max_odom_speed = 10.0;      // m/s
   double max_odom_turn_rate = 10.0;  // rad/s
+  /// Far behind the robot a particle's own map is not worth its memory: tiles
+  /// farther than this from the best particle become the best particle's in
+  /// every particle (shared, copy on write). 0 keeps every particle's own.
+  double map_share_distance = 150.0;  // m
 
   ScanOptions scan;
   MapUpdateOptions map;

@@ -56,32 +56,41 @@ MapRenderer::SyncStats MapRenderer::sync(const std::vector<PosedScan>& scans) {
 
 void MapRenderer::growImage(int x0, int y0, int x1, int y1) {
   const int old_w = image_.width, old_h = image_.height;
+  // Slack of an eighth (at least two tiles) on each side that grows, tile-aligned,
+  // so that exploring reallocates the image a logarithmic number of times.
+  const int slack_x = std::max(2 * kTileSize, (x1 - x0 + 1) / 8);
+  const int slack_y = std::max(2 * kTileSize, (y1 - y0 + 1) / 8);
   if (old_w > 0) {
-    x0 = std::min(x0, image_x0_);
-    y0 = std::min(y0, image_y0_);
-    x1 = std::max(x1, image_x0_ + old_w - 1);
-    y1 = std::max(y1, image_y0_ + old_h - 1);
+    const int ox1 = image_x0_ + old_w - 1, oy1 = image_y0_ + old_h - 1;
+    x0 = x0 < image_x0_ ? x0 - slack_x : image_x0_;
+    y0 = y0 < image_y0_ ? y0 - slack_y : image_y0_;
+    x1 = x1 > ox1 ? x1 + slack_x : ox1;
+    y1 = y1 > oy1 ? y1 + slack_y : oy1;
+  } else {
+    x0 -= slack_x;
+    y0 -= slack_y;
+    x1 += slack_x;
+    y1 += slack_y;
   }
-  // Slack of a quarter (at least two tiles) on every side, tile-aligned, so that
-  // exploring reallocates the image a logarithmic number of times.
-  const int slack_x = std::max(2 * kTileSize, (x1 - x0 + 1) / 4);
-  const int slack_y = std::max(2 * kTileSize, (y1 - y0 + 1) / 4);
-  x0 = ((x0 - slack_x) >> kTileBits) << kTileBits;
-  y0 = ((y0 - slack_y) >> kTileBits) << kTileBits;
-  x1 = (((x1 + slack_x) >> kTileBits) << kTileBits) + kTileSize - 1;
-  y1 = (((y1 + slack_y) >> kTileBits) << kTileBits) + kTileSize - 1;
-  const int w = x1 - x0 + 1, h = y1 - y0 + 1;
-  std::vector<int8_t> grown(static_cast<size_t>(w) * h, -1);
-  for (int y = 0; y < old_h; ++y)
-    std::copy_n(&image_.occupancy[static_cast<size_t>(y) * old_w], old_w,
-                &grown[static_cast<size_t>(y + image_y0_ - y0) * w + (image_x0_ - x0)]);
-  image_.occupancy = std::move(grown);
-  image_.width = w;
-  image_.height = h;
+  x0 = (x0 >> kTileBits) << kTileBits;
+  y0 = (y0 >> kTileBits) << kTileBits;
+  x1 = ((x1 >> kTileBits) << kTileBits) + kTileSize - 1;
+  y1 = ((y1 >> kTileBits) << kTileBits) + kTileSize - 1;
+  // Drawn anew from the tiles rather than copied from the old image, so that the
+  // two never exist at once: the image is the largest thing the node holds.
+  image_.occupancy = std::vector<int8_t>();
+  image_.width = x1 - x0 + 1;
+  image_.height = y1 - y0 + 1;
+  image_.occupancy.assign(static_cast<size_t>(image_.width) * image_.height, -1);
   image_x0_ = x0;
   image_y0_ = y0;
   image_.origin_x = x0 * image_.resolution;
   image_.origin_y = y0 * image_.resolution;
+  const int r = std::max(0, grid_.options().peak_radius);
+  grid_.forEachTile([&](int tx, int ty) {
+    refresh((tx << kTileBits) - r, (ty << kTileBits) - r, (tx << kTileBits) + kTileSize - 1 + r,
+            (ty << kTileBits) + kTileSize - 1 + r);
+  });
 }
 
 void MapRenderer::refresh(int x0, int y0, int x1, int y1) {
@@ -95,34 +104,9 @@ void MapRenderer::refresh(int x0, int y0, int x1, int y1) {
         &image_.occupancy[static_cast<size_t>(y - image_y0_) * image_.width + (x0 - image_x0_)]);
 }
 
-OccupancyRows MapRenderer::rows() {
-  image();
-  OccupancyRows rows;
-  rows.resolution = grid_.resolution();
-  int x0, y0, x1, y1;
-  if (!grid_.bounds(&x0, &y0, &x1, &y1)) {
-    rows.width = rows.height = 1;
-    rows.row = [](int, int8_t* out) { out[0] = -1; };
-    return rows;
-  }
-  const int m = grid_.options().margin;
-  x0 -= m;
-  y0 -= m;
-  rows.width = x1 + m - x0 + 1;
-  rows.height = y1 + m - y0 + 1;
-  rows.origin_x = x0 * rows.resolution;
-  rows.origin_y = y0 * rows.resolution;
-  const int dx = x0 - image_x0_, dy = y0 - image_y0_, width = rows.width;
-  const DenseMap* image = &image_;
-  rows.row = [image, dx, dy, width](int y, int8_t* out) {
-    std::copy_n(&image->occupancy[static_cast<size_t>(y + dy) * image->width + dx], width, out);
-  };
-  return rows;
-}
-
 const DenseMap& MapRenderer::image() {
   int x0, y0, x1, y1;
-  if (grid_.bounds(&x0, &y0, &x1, &y1)) {
+  if (grid_.reachedBox(&x0, &y0, &x1, &y1)) {
     const int m = grid_.options().margin;
     if (image_.width == 0 || x0 - m < image_x0_ || y0 - m < image_y0_ ||
         x1 + m >= image_x0_ + image_.width || y1 + m >= image_y0_ + image_.height)

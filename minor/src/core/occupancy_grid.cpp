@@ -96,6 +96,22 @@ size_t OccupancyGrid::sharedTileCount() const {
   return n;
 }
 
+size_t OccupancyGrid::adoptFarTiles(const OccupancyGrid& from, double x, double y, double radius) {
+  size_t taken = 0;
+  const double tile_m = kTileSize * resolution_, r2 = radius * radius;
+  from.tiles_.forEach([&](int tx, int ty, const std::shared_ptr<Tile>& t) {
+    const double dx = (tx + 0.5) * tile_m - x, dy = (ty + 0.5) * tile_m - y;
+    if (dx * dx + dy * dy <= r2)
+      return;
+    std::shared_ptr<Tile>& mine = tiles_.slot(tx, ty);
+    if (mine != t) {
+      mine = t;
+      ++taken;
+    }
+  });
+  return taken;
+}
+
 bool OccupancyGrid::sharesTileWith(const OccupancyGrid& other, int cx, int cy) const {
   const Tile* a = tile(cx, cy);
   return a != nullptr && a == other.tile(cx, cy);

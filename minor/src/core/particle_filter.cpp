@@ -10,6 +10,13 @@
 
 namespace minor {
 
+namespace {
+
+// Updates between two looks for far tiles to share (map_share_distance).
+constexpr size_t kShareEvery = 16;
+
+}  // namespace
+
 void releaseHistory(std::shared_ptr<const TrajectoryNode>* history) {
   std::shared_ptr<const TrajectoryNode> node = std::move(*history);
   // Unlink nodes we hold the last reference to, one at a time.
@@ -163,6 +170,13 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
     p.history =
         std::make_shared<const TrajectoryNode>(TrajectoryNode{stamp, p.pose, p.history, kept});
   });
+  if (options_.map_share_distance > 0.0 && scan_count_ % kShareEvery == 0) {
+    const Particle& b = particles_[best_];
+    pool_->parallelFor(n, [&](int i) {
+      if (i != best_)
+        particles_[i].map.adoptFarTiles(b.map, b.pose.x, b.pose.y, options_.map_share_distance);
+    });
+  }
   last_odom_ = odom;
   last_interval_ = interval;
   last_stamp_ = stamp;

@@ -176,6 +176,16 @@ bool RenderGrid::bounds(int* x0, int* y0, int* x1, int* y1) const {
   return true;
 }
 
+bool RenderGrid::reachedBox(int* x0, int* y0, int* x1, int* y1) const {
+  if (reach_x1_ < reach_x0_)
+    return false;
+  *x0 = reach_x0_;
+  *y0 = reach_y0_;
+  *x1 = reach_x1_;
+  *y1 = reach_y1_;
+  return true;
+}
+
 std::vector<std::pair<int, int>> RenderGrid::takeChanged() {
   for (const auto& t : changed_list_)
     changed_.slot(t.first, t.second) = 0;

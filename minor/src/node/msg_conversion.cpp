@@ -64,26 +64,15 @@ geometry_msgs::Pose toPose(const Pose2D& p) {
   return pose;
 }
 
-void toOccupancyGrid(const DenseMap& map, nav_msgs::OccupancyGrid* msg) {
+void toOccupancyGrid(const DenseMap& map, nav_msgs::OccupancyGrid* msg, bool with_cells) {
   msg->info.resolution = static_cast<float>(map.resolution);
   msg->info.width = static_cast<uint32_t>(map.width);
   msg->info.height = static_cast<uint32_t>(map.height);
   msg->info.origin.position.x = map.origin_x;
   msg->info.origin.position.y = map.origin_y;
   msg->info.origin.orientation.w = 1.0;
-  msg->data.assign(map.occupancy.begin(), map.occupancy.end());
-}
-
-void toOccupancyGrid(const OccupancyRows& map, nav_msgs::OccupancyGrid* msg) {
-  msg->info.resolution = static_cast<float>(map.resolution);
-  msg->info.width = static_cast<uint32_t>(map.width);
-  msg->info.height = static_cast<uint32_t>(map.height);
-  msg->info.origin.position.x = map.origin_x;
-  msg->info.origin.position.y = map.origin_y;
-  msg->info.origin.orientation.w = 1.0;
-  msg->data.resize(static_cast<size_t>(map.width) * map.height);
-  for (int y = 0; y < map.height; ++y)
-    map.row(y, &msg->data[static_cast<size_t>(y) * map.width]);
+  if (with_cells)
+    msg->data.assign(map.occupancy.begin(), map.occupancy.end());
 }
 
 }  // namespace minor

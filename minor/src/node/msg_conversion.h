@@ -25,8 +25,8 @@ Pose2D poseFromTransform(const geometry_msgs::Transform& t);
 geometry_msgs::Transform toTransform(const Pose2D& p);
 geometry_msgs::Pose toPose(const Pose2D& p);
 
-/// Fills info and data of an OccupancyGrid (header left to the caller).
-void toOccupancyGrid(const DenseMap& map, nav_msgs::OccupancyGrid* msg);
-void toOccupancyGrid(const OccupancyRows& map, nav_msgs::OccupancyGrid* msg);
+/// Fills info and (unless `with_cells` is false) data of an OccupancyGrid; the
+/// header is left to the caller.
+void toOccupancyGrid(const DenseMap& map, nav_msgs::OccupancyGrid* msg, bool with_cells = true);
 
 }  // namespace minor

@@ -30,8 +30,8 @@ class OfflineRunner {
 
   /// How progress is shown on stderr while play() runs.
   enum class Progress {
-    kAuto,    // a line rewritten every 2 s when stderr is a terminal, else nothing
-    kLines,   // a new line every 10 s, for logs of long runs
+    kAuto,   // a line rewritten every 2 s when stderr is a terminal, else nothing
+    kLines,  // a new line every 10 s, for logs of long runs
     kQuiet,
   };
   void setProgress(Progress p) { progress_ = p; }

@@ -315,13 +315,10 @@ void SlamNode::syncRender() {
   renderer_.sync(scans);
 }
 
-bool SlamNode::renderMap(nav_msgs::OccupancyGrid* map) {
-  syncRender();
-  toOccupancyGrid(renderer_.rows(), map);
+void SlamNode::mapHeader(nav_msgs::OccupancyGrid* map) const {
   map->header.frame_id = params_.map_frame;
   map->header.stamp = ros::Time::now();
   map->info.map_load_time = map->header.stamp;
-  return true;
 }
 
 void SlamNode::publishTrajectory() {
@@ -352,9 +349,14 @@ void SlamNode::onMapTimer(const ros::TimerEvent&) {
     map_changed_ = false;  // only publication clears it, so dynamic_map never starves /map
   }
   const ros::WallTime start = ros::WallTime::now();
+  syncRender();
   nav_msgs::OccupancyGrid map;
-  renderMap(&map);
+  mapHeader(&map);
+  // The image is the message's cells: lent to it for the publish, not copied.
+  toOccupancyGrid(renderer_.image(), &map, false);
+  map.data.swap(renderer_.imageCells());
   map_pub_.publish(map);
+  map.data.swap(renderer_.imageCells());
   metadata_pub_.publish(map.info);
   std::lock_guard<std::mutex> lock(render_stats_mutex_);
   map_update_times_.add((ros::WallTime::now() - start).toSec());
@@ -376,8 +378,8 @@ bool SlamNode::saveMap(std::string* message) {
   std::vector<std::pair<double, double>> path;
   for (const PosedScan& s : renderer_.cast())
     path.emplace_back(s.pose.x, s.pose.y);
-  // The very map /map carries.
-  return saveMapFiles(renderer_.rows(), grid, params_.map_file, path, message);
+  // Streamed from the tiles over the cells reached (/map has slack around them).
+  return saveMapFiles(occupancyRows(renderer_.grid()), grid, params_.map_file, path, message);
 }
 
 bool SlamNode::saveTrajectory(std::string* message) {
@@ -398,7 +400,10 @@ bool SlamNode::saveTrajectory(std::string* message) {
 }
 
 bool SlamNode::dynamicMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Response& res) {
-  return renderMap(&res.map);
+  syncRender();
+  mapHeader(&res.map);
+  toOccupancyGrid(renderer_.image(), &res.map);
+  return true;
 }
 
 bool SlamNode::saveMapService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {

@@ -58,7 +58,7 @@ class SlamNode {
   void onMapTimer(const ros::TimerEvent&);
   /// Brings the render up to date with the best history (render thread only).
   void syncRender();
-  bool renderMap(nav_msgs::OccupancyGrid* map);
+  void mapHeader(nav_msgs::OccupancyGrid* map) const;
   void publishTrajectory();
   bool dynamicMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Response& res);
   bool saveMapService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);

@@ -16,11 +16,12 @@
 namespace {
 
 void usage() {
-  std::cerr << "usage: slam_offline --bag FILE [--bag FILE ...] --out DIR [--params FILE.yaml]\n"
-               "                    [--scan-topic /scan] [--progress | --quiet] [_name:=value ...]\n"
-               "  --progress  a progress line every 10 s (on a terminal: rewritten every 2 s)\n"
-               "  --quiet     no progress line\n"
-               "       slam_offline --print-params | --print-params-markdown\n";
+  std::cerr
+      << "usage: slam_offline --bag FILE [--bag FILE ...] --out DIR [--params FILE.yaml]\n"
+         "                    [--scan-topic /scan] [--progress | --quiet] [_name:=value ...]\n"
+         "  --progress  a progress line every 10 s (on a terminal: rewritten every 2 s)\n"
+         "  --quiet     no progress line\n"
+         "       slam_offline --print-params | --print-params-markdown\n";
 }
 
 struct Arguments {

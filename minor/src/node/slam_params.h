@@ -119,6 +119,8 @@ void visitParams(NodeParams& p, F&& f) {
     "odometry faster than this between two scans is a fault: the scan is dropped");
   f("max_odom_turn_rate", s.max_odom_turn_rate, "rad/s", positive(1000.0),
     "the same for the heading");
+  f("map_share_distance", s.map_share_distance, "m", closed(0.0, 100000.0),
+    "particles share the best particle's map tiles farther than this from it (0: never)");
   f("occupied_threshold", p.occupied_threshold, "", positive(1.0),
     "published map: occupied where this share of the beams reaching a cell ended in it");
   f("occupied_peak_fraction", p.occupied_peak_fraction, "", closed(0.0, 1.0),

@@ -200,7 +200,6 @@ TEST(MapRenderer, IncrementalRenderEqualsAFullReRender) {
   const DenseMap full = renderMap(all, 0.05);
   EXPECT_EQ(denseOccupancy(r.grid()).occupancy, full.occupancy);
   expectSameCells(r.image(), full, "image after new scans");
-  expectSameMap(materialize(r.rows()), full, "rows after new scans");
 }
 
 // What an optimisation or a change of best lineage does: the later half of the
@@ -217,7 +216,6 @@ TEST(MapRenderer, MovedScansAreReCastAndOnlyThey) {
   EXPECT_EQ(s.removed, 60u);
   EXPECT_EQ(s.cast, 60u);
   expectSameCells(r.image(), renderMap(after, 0.05), "image after moved scans");
-  expectSameMap(materialize(r.rows()), renderMap(after, 0.05), "rows after moved scans");
   EXPECT_EQ(denseOccupancy(r.grid()).occupancy, renderMap(after, 0.05).occupancy);
   // A shorter history (another lineage, fewer updates) drops the rest.
   const std::vector<PosedScan> shorter(after.begin(), after.begin() + 80);
@@ -225,7 +223,8 @@ TEST(MapRenderer, MovedScansAreReCastAndOnlyThey) {
   EXPECT_EQ(s2.removed, 40u);
   EXPECT_EQ(s2.cast, 0u);
   expectSameCells(r.image(), renderMap(shorter, 0.05), "image after a shorter history");
-  expectSameMap(materialize(r.rows()), renderMap(shorter, 0.05), "rows after a shorter history");
+  // The files' box is exact again: the cells the shorter history reaches.
+  expectSameMap(materialize(occupancyRows(r.grid())), renderMap(shorter, 0.05), "file rows");
 }
 
 TEST(MapRenderer, AnEmptyHistoryEmptiesTheImage) {

@@ -1,0 +1,228 @@
+// Memory and time over a long run in a big building (issue 14): a 400 m x 400 m
+// ring corridor with rooms on both sides, driven once around with a 180-degree,
+// 50 m laser, the core doing what the live node does (the travel gate, the
+// filter, tracking, and a map update every 2 s of data: the render synced with
+// the best history and the OccupancyGrid's cells updated). Prints peak RSS, the
+// map-update time and scans/s at 10 %, 50 % and 100 % of the run.
+//
+//   benchmark_building [SCANS] [PARTICLES]      (defaults 5200, 12)
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "minor/map_renderer.h"
+#include "minor/mapper.h"
+#include "synthetic_world.h"
+
+namespace minor {
+namespace {
+
+constexpr double kSide = 390.0;       // m, corridor centre line: a square ring
+constexpr double kCorridor = 3.0;     // m wide
+constexpr double kRoomDepth = 6.0;    // m
+constexpr double kRoomWidth = 8.0;    // m, a door in each
+constexpr double kDoor = 1.0;         // m
+constexpr double kRange = 50.0;       // m
+constexpr double kScanPeriod = 0.5;   // s (2 Hz, as long-range logs are)
+constexpr double kMapInterval = 2.0;  // s of data between map updates (the node's default)
+
+double vmHwmMb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0)
+      return std::atof(line.c_str() + 6) / 1024.0;
+  return 0.0;
+}
+
+// One side of the ring, along +x from (0, 0) to (kSide, 0) in its own frame: the
+// corridor walls with a door into a room every kRoomWidth on both sides. Rooms
+// vary in depth and have a pillar placed at random, so that no two look alike.
+void addSide(SyntheticWorld* w, const Pose2D& frame, Rng* rng) {
+  auto seg = [&](double x0, double y0, double x1, double y1) {
+    w->addSegment(frame.transform({x0, y0}), frame.transform({x1, y1}));
+  };
+  const double h = kCorridor / 2;
+  for (double x = kCorridor; x + kRoomWidth <= kSide - kCorridor; x += kRoomWidth) {
+    for (double side : {-1.0, 1.0}) {
+      const double y = side * h, depth = kRoomDepth * (0.7 + 0.6 * rng->uniform());
+      const double door = x + 1.0 + (kRoomWidth - 2.0 - kDoor) * rng->uniform();
+      seg(x, y, door, y);  // corridor wall, with the door gap
+      seg(door + kDoor, y, x + kRoomWidth, y);
+      seg(x, y, x, y + side * depth);  // the room
+      seg(x, y + side * depth, x + kRoomWidth, y + side * depth);
+      const double px = x + 1.5 + (kRoomWidth - 3.0) * rng->uniform();
+      const double py = y + side * (1.0 + (depth - 2.0) * rng->uniform());
+      const double r = 0.15 + 0.3 * rng->uniform();
+      seg(px - r, py - r, px + r, py - r);
+      seg(px + r, py - r, px + r, py + r);
+      seg(px + r, py + r, px - r, py + r);
+      seg(px - r, py + r, px - r, py - r);
+    }
+  }
+}
+
+struct Run {
+  std::vector<LaserScan> scans;
+  std::vector<Pose2D> odom, truth;
+};
+
+// Around the ring at `step` m per scan, turning on the spot at the corners;
+// odometry 2 % long with jitter. Only the walls near the laser are ray-cast.
+Run drive(const SyntheticWorld& world, size_t scans, double step) {
+  Run run;
+  Rng rng(17);
+  Pose2D truth(0.0, 0.0, 0.0), odom;
+  auto record = [&](const Pose2D& motion) {
+    if (run.scans.size() >= scans)
+      return;
+    truth = truth.compose(motion);
+    odom = odom.compose(Pose2D(motion.x * 1.02 + rng.normal(0.005), rng.normal(0.003),
+                               motion.theta * 1.01 + rng.normal(0.003)));
+    SyntheticWorld near;
+    for (const auto& s : world.segments()) {
+      const double lo_x = std::min(s.a.x, s.b.x), hi_x = std::max(s.a.x, s.b.x);
+      const double lo_y = std::min(s.a.y, s.b.y), hi_y = std::max(s.a.y, s.b.y);
+      if (lo_x < truth.x + kRange && hi_x > truth.x - kRange && lo_y < truth.y + kRange &&
+          hi_y > truth.y - kRange)
+        near.addSegment(s.a, s.b);
+    }
+    run.scans.push_back(near.scan(truth, 180, -kPi / 2, kPi / 180, 0.1, kRange, 0.01, &rng));
+    run.odom.push_back(odom);
+    run.truth.push_back(truth);
+  };
+  record(Pose2D());
+  while (run.scans.size() < scans) {
+    for (int side = 0; side < 4 && run.scans.size() < scans; ++side) {
+      for (double d = 0.0; d < kSide - 1e-9; d += step)
+        record(Pose2D(step, 0.0, 0.0));
+      for (int k = 0; k < 8; ++k)  // 90 degrees in eight scans
+        record(Pose2D(0.0, 0.0, kPi / 16));
+    }
+  }
+  return run;
+}
+
+struct Window {
+  double map_update_s = 0.0;
+  int updates = 0;
+  size_t scans = 0;
+  double wall = 0.0;
+};
+
+}  // namespace
+}  // namespace minor
+
+int main(int argc, char** argv) {
+  using namespace minor;
+  const size_t n = argc > 1 ? static_cast<size_t>(std::atol(argv[1])) : 5200;
+  const int particles = argc > 2 ? std::atoi(argv[2]) : 12;
+
+  SyntheticWorld world;
+  Rng layout(5);
+  for (int side = 0; side < 4; ++side) {
+    const double a = side * kPi / 2;
+    const Pose2D corners[4] = {Pose2D(0, 0, 0), Pose2D(kSide, 0, 0), Pose2D(kSide, kSide, 0),
+                               Pose2D(0, kSide, 0)};
+    addSide(&world, Pose2D(corners[side].x, corners[side].y, a), &layout);
+  }
+  const auto gen0 = std::chrono::steady_clock::now();
+  const Run run = drive(world, n, 0.3);
+  std::printf(
+      "building: %.0f m x %.0f m ring corridor, %zu walls; %zu scans of 180 beams to "
+      "%.0f m, %.0f s of data (generated in %.1f s)\n",
+      kSide + kCorridor + 2 * kRoomDepth, kSide + kCorridor + 2 * kRoomDepth,
+      world.segments().size(), run.scans.size(), kRange, run.scans.size() * kScanPeriod,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - gen0).count());
+  std::fflush(stdout);
+
+  // The node's shipped settings for long-range lasers (config/long_range.yaml).
+  SlamOptions o;
+  o.particles = particles;
+  o.threads = 0;
+  o.scan.match_point_spacing = 0.05;
+  o.scan.no_return_clear_range = 2.0;
+  Mapper mapper(o);
+  MapRenderer renderer(o.resolution, RenderOptions());
+
+  const size_t marks[3] = {run.scans.size() / 10, run.scans.size() / 2, run.scans.size()};
+  int mark = 0;
+  Window w;
+  double next_map = kMapInterval;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last = t0;
+  std::printf(
+      "| at | scans | data (s) | scans/s (window) | real time | map update (ms, mean of "
+      "window) | render tiles | peak RSS (MB) |\n|---|---|---|---|---|---|---|---|\n");
+  for (size_t i = 0; i < run.scans.size(); ++i) {
+    const double stamp = kScanPeriod * i;
+    ScanInput in{stamp, {}, run.odom[i]};
+    convertScan(run.scans[i], LaserMount(), o.scan, &in.points);
+    if (mapper.addScan(std::move(in)) == Mapper::Outcome::kGated)
+      mapper.flushTracking();  // live, each gated scan is placed at once
+    ++w.scans;
+    if (stamp >= next_map) {
+      next_map += kMapInterval;
+      const auto m0 = std::chrono::steady_clock::now();
+      renderer.sync(mapper.filter().bestScans());
+      renderer.image();  // the node lends this to the message: nothing else is copied
+      w.map_update_s +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
+      ++w.updates;
+    }
+    if (mark < 3 && i + 1 == marks[mark]) {
+      const auto now = std::chrono::steady_clock::now();
+      const double window_wall = std::chrono::duration<double>(now - last).count();
+      const double total_wall = std::chrono::duration<double>(now - t0).count();
+      std::printf("| %d %% | %zu | %.0f | %.0f | %.0fx | %.1f | %zu | %.1f |\n",
+                  mark == 0   ? 10
+                  : mark == 1 ? 50
+                              : 100,
+                  i + 1, stamp, w.scans / window_wall, stamp / total_wall,
+                  1000.0 * w.map_update_s / std::max(1, w.updates), renderer.grid().tileCount(),
+                  vmHwmMb());
+      std::fflush(stdout);
+      w = Window();
+      last = now;
+      ++mark;
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Distinct matching-grid tiles: shared ones are counted once.
+  std::unordered_set<const Tile*> distinct;
+  size_t tiles = 0;
+  for (const Particle& p : mapper.filter().particles()) {
+    tiles += p.map.tileCount();
+    int gx0, gy0, gx1, gy1;
+    if (p.map.bounds(&gx0, &gy0, &gx1, &gy1))
+      for (int y = gy0; y <= gy1; y += kTileSize)
+        for (int x = gx0; x <= gx1; x += kTileSize)
+          if (const Tile* t = p.map.tile(x, y))
+            distinct.insert(t);
+  }
+  const Pose2D truth_end = run.truth.back(), est_end = mapper.filter().bestPose();
+  int x0, y0, x1, y1;
+  renderer.grid().bounds(&x0, &y0, &x1, &y1);
+  std::printf(
+      "total: %.1f s wall for %.0f s of data (%.0fx real time), %zu filter updates, "
+      "peak RSS %.1f MB\n",
+      wall, kScanPeriod * run.scans.size(), kScanPeriod * run.scans.size() / wall,
+      mapper.filter().scanCount(), vmHwmMb());
+  const DenseMap& image = renderer.image();
+  std::printf(
+      "map %d x %d cells (%.0f m x %.0f m); render %zu tiles (%.1f MB) and the message's "
+      "image %d x %d (%.1f MB); matching grids: %zu tiles in %d particles, %zu distinct "
+      "(%.1f MB); end error %.2f m\n",
+      x1 - x0 + 1, y1 - y0 + 1, (x1 - x0 + 1) * o.resolution, (y1 - y0 + 1) * o.resolution,
+      renderer.grid().tileCount(), renderer.grid().bytes() / 1e6, image.width, image.height,
+      image.occupancy.size() / 1e6, tiles, particles, distinct.size(),
+      distinct.size() * sizeof(Tile) / 1e6,
+      std::hypot(est_end.x - truth_end.x, est_end.y - truth_end.y));
+  return 0;
+}
