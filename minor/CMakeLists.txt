@@ -24,6 +24,7 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(Eigen3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Ceres REQUIRED)
 
 catkin_python_setup()
 
@@ -41,8 +42,11 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 # --- the ROS-free core: knows nothing of ROS, tested with gtest alone ---
 add_library(${PROJECT_NAME}_core
   src/core/atomic_file.cpp
+  src/core/branch_and_bound.cpp
   src/core/dense_trajectory.cpp
   src/core/laser_scan.cpp
+  src/core/loop_back_end.cpp
+  src/core/loop_closer.cpp
   src/core/map_export.cpp
   src/core/map_update.cpp
   src/core/map_renderer.cpp
@@ -50,6 +54,7 @@ add_library(${PROJECT_NAME}_core
   src/core/motion_model.cpp
   src/core/occupancy_grid.cpp
   src/core/particle_filter.cpp
+  src/core/pose_graph.cpp
   src/core/render_grid.cpp
   src/core/resampler.cpp
   src/core/scan_matcher.cpp
@@ -57,7 +62,8 @@ add_library(${PROJECT_NAME}_core
   src/core/thread_pool.cpp
   src/core/trajectory_map.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core Threads::Threads)
+target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${CERES_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_core ${CERES_LIBRARIES} Threads::Threads)
 
 add_executable(benchmark_core src/benchmark/benchmark_core.cpp)
 target_include_directories(benchmark_core PRIVATE test/support)

@@ -27,6 +27,7 @@
   <depend>rosbag</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
+  <depend>libceres-dev</depend>
 
   <exec_depend>rospy</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>

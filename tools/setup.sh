@@ -14,7 +14,7 @@ DEBIAN_PKGS=(
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-std-srvs
   python3-rosgraph-msgs python3-diagnostic-msgs
   libtf2-ros-dev python3-tf2-ros librosbag-dev libdiagnostic-updater-dev libstd-srvs-dev
-  libeigen3-dev libyaml-cpp-dev libgtest-dev rviz catkin-lint clang-format cppcheck
+  libeigen3-dev libyaml-cpp-dev libceres-dev libgtest-dev rviz catkin-lint clang-format cppcheck
   python3-numpy python3-yaml python3-pytest python3-matplotlib xvfb imagemagick
   g++ cmake make
 )
@@ -25,7 +25,7 @@ NOETIC_PKGS=(
   ros-noetic-sensor-msgs ros-noetic-nav-msgs ros-noetic-geometry-msgs
   ros-noetic-visualization-msgs ros-noetic-std-srvs ros-noetic-rosgraph-msgs
   ros-noetic-diagnostic-msgs ros-noetic-tf2-ros ros-noetic-diagnostic-updater ros-noetic-rviz
-  libeigen3-dev libyaml-cpp-dev libgtest-dev python3-catkin-lint clang-format cppcheck
+  libeigen3-dev libyaml-cpp-dev libceres-dev libgtest-dev python3-catkin-lint clang-format cppcheck
   python3-numpy python3-yaml python3-pytest python3-matplotlib xvfb imagemagick
   g++ cmake make
 )

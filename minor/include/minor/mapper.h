@@ -7,8 +7,12 @@
 #include <optional>
 #include <vector>
 
+#include <array>
+#include <memory>
+
 #include "minor/dense_trajectory.h"
 #include "minor/laser_scan.h"
+#include "minor/loop_back_end.h"
 #include "minor/particle_filter.h"
 #include "minor/pose2d.h"
 #include "minor/slam_options.h"
@@ -30,13 +34,26 @@ class Mapper {
     kOdomJump,  // odometry moved implausibly far since the last scan: dropped
   };
 
-  explicit Mapper(const SlamOptions& options);
+  /// `live`: loop closure never makes a scan wait (the node); otherwise a search's
+  /// result is awaited at the update it is due (the offline runner), so that
+  /// every run on the same data gives the same map.
+  explicit Mapper(const SlamOptions& options, bool live = false);
 
   /// Takes one scan, in time order. Odometry is ignored unless options.use_odom.
   Outcome addScan(ScanInput scan);
 
-  /// Forgets everything: map, particles, trajectory.
+  /// Forgets everything: map, particles, trajectory, closures.
   void reset();
+
+  /// The end of a run: a last loop-closure search and optimisation of the whole
+  /// graph, applied (offline, before the trajectory and the map are written).
+  void finish();
+
+  /// Loop closure so far (accepted, rejected, residuals).
+  LoopStats loopStats() const { return loop_.stats(); }
+  std::vector<LoopClosure> loopClosures() const { return loop_.closures(); }
+  /// Searches whose result came later than loop.apply_delay updates (live only).
+  size_t loopLate() const { return loop_.late(); }
 
   const ParticleFilter& filter() const { return filter_; }
   const SlamOptions& options() const { return filter_.options(); }
@@ -67,6 +84,7 @@ class Mapper {
   UpdateResult last_update_;
   Pose2D map_to_odom_;
   std::optional<Pose2D> last_update_odom_;
+  std::optional<Pose2D> last_update_raw_odom_;  // as tf has it
   // Odometry as given, at the last scan, and the correction that takes it to the
   // continuous odometry the filter sees (it absorbs jumps).
   std::optional<Pose2D> last_raw_odom_;
@@ -77,6 +95,8 @@ class Mapper {
   std::vector<ScanStamp> records_;
   std::vector<ParticleFilter::TrackRequest> pending_tracks_;
   std::vector<TrackedMotion> tracked_;
+  std::vector<std::array<double, 9>> information_;  // each update's match curvature
+  LoopBackEnd loop_;
 };
 
 }  // namespace minor

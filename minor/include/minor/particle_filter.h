@@ -45,6 +45,9 @@ struct UpdateResult {
   bool resampled = false;
   double neff = 0.0;
   int iterations = 0;  // mutations evaluated, all particles together
+  /// How sharply the best particle's match pinned its pose: the curvature of its
+  /// match cost (x, y, theta in the map frame, row-major), zero for the first scan.
+  std::array<double, 9> information{};
 };
 
 class ParticleFilter {
@@ -72,6 +75,11 @@ class ParticleFilter {
 
   /// Forgets everything: no map, particles back at the origin.
   void reset();
+
+  /// After a pose-graph optimisation: the best particle's history moved to
+  /// `poses` (one per update, oldest first) and `map` its matching grid rebuilt
+  /// from them; every particle becomes that particle, at its newest pose.
+  void adoptCorrected(const std::vector<Pose2D>& poses, const OccupancyGrid& map);
 
   const SlamOptions& options() const { return options_; }
   bool initialized() const { return initialized_; }

@@ -1,6 +1,7 @@
 // Random-mutation hill climbing over the sensor model (report Algorithm 4).
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "minor/occupancy_grid.h"
@@ -61,5 +62,13 @@ struct MatchResult {
 MatchResult matchScan(const OccupancyGrid& grid, const std::vector<Point2D>& points,
                       const Pose2D& start, const ScanMatcherOptions& options, Rng* rng,
                       const MatchPrior* prior = nullptr);
+
+/// How sharply the scan pins the pose: the Hessian (row-major 3x3, in x, y,
+/// theta of the map frame) of the match cost, fit_weight * normalised fit plus
+/// the prior's cost if there is one, by central differences of one cell and
+/// `step_theta`. An information matrix for a pose graph, once made positive.
+std::array<double, 9> matchHessian(const OccupancyGrid& grid, const std::vector<Point2D>& points,
+                                   const Pose2D& pose, double fit_weight, const MatchPrior* prior,
+                                   double step_theta = 0.01);
 
 }  // namespace minor

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "minor/laser_scan.h"
+#include "minor/loop_closer.h"
 #include "minor/map_update.h"
 #include "minor/motion_model.h"
 #include "minor/scan_matcher.h"
@@ -72,6 +73,7 @@ struct SlamOptions {
 
   ScanOptions scan;
   MapUpdateOptions map;
+  LoopClosureOptions loop;
   ScanMatcherOptions matcher;
   ScanMatcherOptions tracker = trackerDefaults();
   MotionNoise motion;

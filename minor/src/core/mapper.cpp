@@ -19,7 +19,7 @@ constexpr double kJumpSlackTheta = 0.5;  // rad
 
 }  // namespace
 
-Mapper::Mapper(const SlamOptions& options) : filter_(options) {}
+Mapper::Mapper(const SlamOptions& options, bool live) : filter_(options), loop_(options, !live) {}
 
 void Mapper::reset() {
   filter_.reset();
@@ -33,6 +33,14 @@ void Mapper::reset() {
   records_.clear();
   pending_tracks_.clear();
   tracked_.clear();
+  information_.clear();
+  loop_.reset();
+}
+
+void Mapper::finish() {
+  flushTracking();
+  if (loop_.finish(&filter_, information_) && last_update_raw_odom_)
+    map_to_odom_ = filter_.bestPose().compose(last_update_raw_odom_->inverse());
 }
 
 Mapper::Outcome Mapper::addScan(ScanInput scan) {
@@ -82,6 +90,9 @@ Mapper::Outcome Mapper::addScan(ScanInput scan) {
   records_.push_back({scan.stamp, scan.odom, true});
   if (scan.odom)
     last_update_odom_ = scan.odom;
+  last_update_raw_odom_ = raw_odom;
+  information_.push_back(last_update_.information);
+  loop_.afterUpdate(filter_.scanCount() - 1, &filter_, information_);
   // tf's odometry is the raw one: map->odom takes the filter's pose to it.
   const Pose2D best = filter_.bestPose();
   map_to_odom_ = raw_odom ? best.compose(raw_odom->inverse()) : best;

@@ -101,6 +101,7 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
   // Match every particle, then commit the poses and weights together.
   std::vector<MatchResult> matches(n);
   std::vector<double> log_weights(n);
+  std::vector<std::optional<MatchPrior>> priors(n);
   pool_->parallelFor(n, [&](int i) {
     const Particle& p = particles_[i];
     Rng rng(mixSeed(scan_seed + static_cast<uint64_t>(i)));
@@ -138,6 +139,7 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
       lw -= prior->cost(m.pose);
     matches[i] = m;
     log_weights[i] = lw;
+    priors[i] = prior;
   });
 
   for (const MatchResult& m : matches)
@@ -154,6 +156,12 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
   neff_ = effectiveSampleSize(w);
   result.neff = neff_;
   best_ = static_cast<int>(std::max_element(w.begin(), w.end()) - w.begin());
+  // The best match's sharpness, on the map it was matched against (before this
+  // scan is written into it): the information of its edge in a pose graph.
+  result.information =
+      matchHessian(particles_[best_].map, points.match, particles_[best_].pose,
+                   static_cast<double>(points.match.size()) / options_.match_temperature,
+                   priors[best_] ? &*priors[best_] : nullptr);
   if (n > 1 && neff_ < options_.resample_threshold * n) {
     resample(&w, scan_seed);
     result.resampled = true;
@@ -202,6 +210,29 @@ std::vector<std::optional<Pose2D>> ParticleFilter::track(
     out[i] = matchScan(p.map, r.points.match, prior.mean, options_.tracker, &rng, &prior).pose;
   });
   return out;
+}
+
+void ParticleFilter::adoptCorrected(const std::vector<Pose2D>& poses, const OccupancyGrid& map) {
+  std::vector<const TrajectoryNode*> chain;
+  for (const TrajectoryNode* n = particles_[best_].history.get(); n; n = n->parent.get())
+    chain.push_back(n);
+  std::reverse(chain.begin(), chain.end());
+  if (chain.size() != poses.size() || poses.empty())
+    return;
+  std::shared_ptr<const TrajectoryNode> history;
+  for (size_t i = 0; i < chain.size(); ++i)
+    history = std::make_shared<const TrajectoryNode>(
+        TrajectoryNode{chain[i]->stamp, poses[i], history, chain[i]->scan});
+  Particle corrected = particles_[best_];
+  corrected.pose = poses.back();
+  corrected.map = map;
+  corrected.history = history;
+  corrected.log_weight = 0.0;
+  for (auto& p : particles_)
+    releaseHistory(&p.history);
+  particles_.assign(particles_.size(), corrected);
+  best_ = 0;
+  neff_ = static_cast<double>(particles_.size());
 }
 
 void ParticleFilter::resample(std::vector<double>* weights, uint64_t scan_seed) {

@@ -131,4 +131,35 @@ MatchResult matchScan(const OccupancyGrid& grid, const std::vector<Point2D>& poi
   return result;
 }
 
+std::array<double, 9> matchHessian(const OccupancyGrid& grid, const std::vector<Point2D>& points,
+                                   const Pose2D& pose, double fit_weight, const MatchPrior* prior,
+                                   double step_theta) {
+  const double h[3] = {grid.resolution(), grid.resolution(), step_theta};
+  auto cost = [&](const double d[3]) {
+    const Pose2D p(pose.x + d[0], pose.y + d[1], normalizeAngle(pose.theta + d[2]));
+    const ScanFit fit = scoreScan(grid, points, p);
+    return fit_weight * fit.normalized() + (prior ? prior->cost(p) : 0.0);
+  };
+  const double zero[3] = {0, 0, 0};
+  const double f0 = cost(zero);
+  std::array<double, 9> out{};
+  for (int i = 0; i < 3; ++i) {
+    double plus[3] = {0, 0, 0}, minus[3] = {0, 0, 0};
+    plus[i] = h[i];
+    minus[i] = -h[i];
+    out[i * 3 + i] = (cost(plus) - 2.0 * f0 + cost(minus)) / (h[i] * h[i]);
+  }
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j) {
+      double pp[3] = {0, 0, 0}, mm[3] = {0, 0, 0}, pm[3] = {0, 0, 0}, mp[3] = {0, 0, 0};
+      pp[i] = h[i], pp[j] = h[j];
+      mm[i] = -h[i], mm[j] = -h[j];
+      pm[i] = h[i], pm[j] = -h[j];
+      mp[i] = -h[i], mp[j] = h[j];
+      out[i * 3 + j] = out[j * 3 + i] =
+          (cost(pp) + cost(mm) - cost(pm) - cost(mp)) / (4.0 * h[i] * h[j]);
+    }
+  return out;
+}
+
 }  // namespace minor

@@ -69,4 +69,11 @@ def relations_error(est, relations, max_dt=1e-3):
         res["%s_sq_mean_%s" % (name, sq_unit)] = float(np.mean(v ** 2))
         res["%s_sq_std_%s" % (name, sq_unit)] = float(np.std(v ** 2))
         res["%s_max_%s" % (name, unit)] = float(np.max(v))
+    # Along-track scale: how far the estimate says the robot went between the
+    # stamps of the relations shorter than 20 s, against how far it went.
+    short = (relations.t2[ok] - relations.t1[ok]) < 20.0
+    true_len = np.hypot(relations.poses[ok][short, 0], relations.poses[ok][short, 1])
+    est_len = np.hypot(est_rel[short, 0], est_rel[short, 1])
+    if true_len.sum() > 0:
+        res["step_scale"] = float(est_len.sum() / true_len.sum())
     return res

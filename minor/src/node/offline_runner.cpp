@@ -186,6 +186,9 @@ bool OfflineRunner::play(const std::vector<std::string>& bags, const std::string
   for (const std::string& path : bags)
     if (!playBag(path, scan_topic, error))
       return false;
+  // The last loop-closure search and an optimisation of the whole graph.
+  if (processor_)
+    processor_->mapper().finish();
   wall_time_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   showProgress(true);
   return true;
@@ -220,19 +223,27 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
   const double duration = c.last_stamp - c.first_stamp;
   const double wall = std::max(wall_time_, 1e-9);
   const size_t updates = pf.scanCount();  // since the last time jump, if any
-  char summary[1024];
+  const LoopStats loop = mapper.loopStats();
+  char summary[2048];
   std::snprintf(
       summary, sizeof(summary),
       "scans: %zu\nscans_processed: %zu\nscans_rejected: %zu\nscans_without_tf: %zu\n"
       "scans_stale: %zu\nodometry_jumps: %zu\ntime_jumps: %zu\n"
       "resamplings: %zu\nmutations_per_match: %.0f\nparticles: %d\nwall_time_s: %.3f\nscans_per_s: "
       "%.1f\ndata_duration_s: %.3f\n"
-      "real_time_factor: %.1f\npeak_rss_mb: %.1f\n",
+      "real_time_factor: %.1f\npeak_rss_mb: %.1f\n"
+      "loop_searches: %zu\nloop_candidates: %zu\nloop_closures_accepted: %zu\n"
+      "loop_rejected_score: %zu\nloop_rejected_overlap: %zu\nloop_rejected_ambiguous: %zu\n"
+      "loop_rejected_residual: %zu\nloop_optimizations: %zu\nloop_corrections: %zu\n"
+      "loop_max_residual: %.2f\nloop_closures_disagree: %s\n",
       c.scans, updates, sc.rejected, sc.no_tf, sc.stale, sc.odom_jumps, sc.time_jumps,
       c.resamplings,
       static_cast<double>(c.mutations) /
           std::max<double>(1.0, static_cast<double>(sc.processed) * params_.slam.particles),
-      params_.slam.particles, wall_time_, c.scans / wall, duration, duration / wall, peakRssMb());
+      params_.slam.particles, wall_time_, c.scans / wall, duration, duration / wall, peakRssMb(),
+      loop.searches, loop.candidates, loop.accepted, loop.rejected_score, loop.rejected_overlap,
+      loop.rejected_ambiguous, loop.rejected_residual, loop.optimizations, loop.corrections,
+      loop.max_residual, loop.disagree ? "true" : "false");
   if (!writeFileAtomically(out_dir + "/summary.yaml", summary, error) ||
       !writeFileAtomically(out_dir + "/params.yaml", formatParams(params_), error))
     return false;

@@ -79,6 +79,8 @@ std::vector<std::string> loadParams(const ParamSource& source, NodeParams* p) {
         field = static_cast<T>(value);
       });
   p->slam.seed = static_cast<uint64_t>(p->seed);
+  // Closure edges weigh their matches as the filter weighs its own.
+  p->slam.loop.match_temperature = p->slam.match_temperature;
   return errors;
 }
 

@@ -121,6 +121,45 @@ void visitParams(NodeParams& p, F&& f) {
     "the same for the heading");
   f("map_share_distance", s.map_share_distance, "m", closed(0.0, 100000.0),
     "particles share the best particle's map tiles farther than this from it (0: never)");
+  LoopClosureOptions& l = s.loop;
+  f("loop_closure", l.enabled, "", kAny,
+    "close loops: search old submaps, optimise the pose graph, correct the filter");
+  f("loop_search_interval", l.search_interval, "updates", closed(1, 100000),
+    "filter updates between two loop-closure searches");
+  f("loop_submap_size", l.submap_size, "updates", closed(2, 100000),
+    "filter updates per submap searched for closures");
+  f("loop_min_travel", l.min_travel, "m", closed(0.0, 1e6),
+    "only submaps at least this far back along the path are searched");
+  f("loop_search_growth", l.growth_xy, "m/m", closed(0.0, 10.0),
+    "search window half-width added per metre travelled since the graph last tied the two");
+  f("loop_search_min_xy", l.min_xy, "m", positive(100.0), "smallest search window half-width");
+  f("loop_search_max_xy", l.max_xy, "m", positive(100.0), "largest search window half-width");
+  f("loop_search_angle_growth", l.growth_theta, "rad/m", closed(0.0, 10.0),
+    "heading window added per metre travelled since the graph last tied the two");
+  f("loop_search_min_theta", l.min_theta, "rad", positive(kPi),
+    "smallest heading window half-width");
+  f("loop_search_max_theta", l.max_theta, "rad", positive(kPi),
+    "largest heading window half-width");
+  f("loop_min_score", l.min_score, "", closed(0.0, 1.0),
+    "a closure's points must reach this mean likelihood on the submap (0..1)");
+  f("loop_min_overlap", l.min_overlap, "", closed(0.0, 1.0),
+    "share of a closure's points that must fall where the submap's rays reached");
+  f("loop_ambiguity", l.ambiguity, "", positive(1.0),
+    "refuse a closure when another pose away from it scores this share of it");
+  f("loop_loss_scale", l.loss_scale, "sigma", positive(1000.0),
+    "Huber loss on closure edges: beyond this residual a closure pulls no harder");
+  f("loop_max_residual", l.max_residual, "sigma", positive(1000.0),
+    "closures farther off than this after optimisation are dropped (and counted)");
+  f("loop_max_range", l.max_range, "m", positive(1000.0),
+    "hits farther than this are left out of submaps and closure searches");
+  f("loop_max_candidates", l.max_candidates, "", closed(1, 1000),
+    "submaps searched per search, nearest first");
+  f("loop_apply_delay", l.apply_delay, "updates", closed(0, 100000),
+    "updates between a search and its correction of the filter (offline waits for it)");
+  f("loop_min_correction_xy", l.min_correction_xy, "m", closed(0.0, 1000.0),
+    "an optimisation that moves no pose farther does not rebuild the filter's map");
+  f("loop_min_correction_theta", l.min_correction_theta, "rad", closed(0.0, kPi),
+    "the same for the heading");
   f("occupied_threshold", p.occupied_threshold, "", positive(1.0),
     "published map: occupied where this share of the beams reaching a cell ended in it");
   f("occupied_peak_fraction", p.occupied_peak_fraction, "", closed(0.0, 1.0),

@@ -1,0 +1,91 @@
+// Loop closure beside the filter: every few updates the newest node is searched
+// against the old submaps and, when closures are found, the pose graph optimised
+// and the matching grid rebuilt from the optimised poses, on a thread of its own.
+// The result changes the filter a fixed number of updates later (apply_delay):
+// offline the run waits for it there, live it is applied as soon as it is ready
+// after that, so that a live run the machine keeps up with gives the offline map.
+#pragma once
+
+#include <array>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "minor/loop_closer.h"
+#include "minor/particle_filter.h"
+#include "minor/slam_options.h"
+
+namespace minor {
+
+class LoopBackEnd {
+ public:
+  /// With `wait`, a result is awaited at its update (offline); without, the
+  /// filter never waits for it (live).
+  LoopBackEnd(const SlamOptions& options, bool wait);
+  ~LoopBackEnd();
+  LoopBackEnd(const LoopBackEnd&) = delete;
+  LoopBackEnd& operator=(const LoopBackEnd&) = delete;
+
+  /// After the filter's update number `update` (0 for the first scan):
+  /// applies a finished search whose time has come, then may start the next.
+  /// `information` holds each update's match curvature. True when the filter
+  /// was corrected.
+  bool afterUpdate(size_t update, ParticleFilter* filter,
+                   const std::vector<std::array<double, 9>>& information);
+
+  /// The end of a run: the search in flight is finished and applied, then one
+  /// more search of the newest update and an optimisation of the whole graph.
+  bool finish(ParticleFilter* filter, const std::vector<std::array<double, 9>>& information);
+
+  /// Forgets every closure; a search in flight is discarded.
+  void reset();
+
+  LoopStats stats() const;
+  std::vector<LoopClosure> closures() const;
+  /// Live: searches whose result came later than apply_delay updates.
+  size_t late() const;
+
+ private:
+  struct Job {
+    size_t update = 0;
+    unsigned generation = 0;
+    std::vector<LoopNode> nodes;
+    std::vector<LoopClosure> closures;
+    bool final = false;  // optimise even without new closures
+  };
+  struct Outcome {
+    size_t update = 0;
+    unsigned generation = 0;
+    std::vector<LoopClosure> closures;
+    LoopStats stats;
+    bool correct = false;  // the filter should adopt `poses` and `grid`
+    std::vector<Pose2D> poses;
+    OccupancyGrid grid;
+  };
+
+  std::vector<LoopNode> snapshot(const ParticleFilter& filter,
+                                 const std::vector<std::array<double, 9>>& information) const;
+  Outcome run(const Job& job);
+  bool apply(const Outcome& outcome, ParticleFilter* filter);
+  void workerLoop();
+
+  SlamOptions options_;
+  bool wait_;
+  LoopCloser closer_;  // the worker's own
+
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::optional<Job> job_;          // waiting for the worker
+  std::optional<Outcome> outcome_;  // waiting to be applied
+  bool busy_ = false, stop_ = false;
+  std::optional<size_t> in_flight_;  // the update of the search not applied yet
+  unsigned generation_ = 0;
+  std::vector<LoopClosure> closures_;
+  LoopStats stats_;
+  size_t late_ = 0;
+  std::thread worker_;
+};
+
+}  // namespace minor

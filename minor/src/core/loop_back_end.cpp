@@ -1,0 +1,252 @@
+#include "minor/loop_back_end.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "minor/map_update.h"
+
+namespace minor {
+
+namespace {
+
+void add(LoopStats* total, const LoopStats& s) {
+  total->searches += s.searches;
+  total->candidates += s.candidates;
+  total->accepted += s.accepted;
+  total->rejected_score += s.rejected_score;
+  total->rejected_overlap += s.rejected_overlap;
+  total->rejected_ambiguous += s.rejected_ambiguous;
+  total->rejected_residual += s.rejected_residual;
+  total->optimizations += s.optimizations;
+  total->corrections += s.corrections;
+  if (s.optimizations > 0) {
+    total->max_residual = s.max_residual;
+    total->disagree = s.disagree;
+  }
+  if (s.corrections > 0)
+    total->last_correction = s.last_correction;
+}
+
+}  // namespace
+
+LoopBackEnd::LoopBackEnd(const SlamOptions& options, bool wait)
+    : options_(options), wait_(wait), closer_(options.loop, options.map, options.resolution) {
+  if (options_.loop.enabled)
+    worker_ = std::thread([this] { workerLoop(); });
+}
+
+LoopBackEnd::~LoopBackEnd() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (worker_.joinable())
+    worker_.join();
+}
+
+void LoopBackEnd::workerLoop() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait(lock, [this] { return stop_ || job_; });
+      if (stop_)
+        return;
+      job = std::move(*job_);
+      job_.reset();
+      busy_ = true;
+    }
+    Outcome out = run(job);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      busy_ = false;
+      if (out.generation == generation_)
+        outcome_ = std::move(out);
+    }
+    cv_.notify_all();
+  }
+}
+
+std::vector<LoopNode> LoopBackEnd::snapshot(
+    const ParticleFilter& filter, const std::vector<std::array<double, 9>>& information) const {
+  const std::vector<StampedPose> traj = filter.bestTrajectory();
+  const std::vector<PosedScan> scans = filter.bestScans();
+  std::vector<LoopNode> nodes(traj.size());
+  for (size_t i = 0; i < traj.size(); ++i) {
+    nodes[i].stamp = traj[i].stamp;
+    nodes[i].pose = traj[i].pose;
+    nodes[i].scan = scans[i].scan;
+    if (i < information.size())
+      nodes[i].information = information[i];
+  }
+  return nodes;
+}
+
+LoopBackEnd::Outcome LoopBackEnd::run(const Job& job) {
+  Outcome out;
+  out.update = job.update;
+  out.generation = job.generation;
+  out.closures = job.closures;
+  const int newest = static_cast<int>(job.nodes.size()) - 1;
+  const std::vector<LoopClosure> found =
+      closer_.search(job.nodes, newest, job.closures, &out.stats);
+  out.closures.insert(out.closures.end(), found.begin(), found.end());
+  const bool any = std::any_of(out.closures.begin(), out.closures.end(),
+                               [](const LoopClosure& c) { return c.enabled; });
+  if ((found.empty() && !job.final) || !any)
+    return out;
+  if (!closer_.optimize(job.nodes, &out.closures, &out.poses, &out.stats))
+    return out;
+  // Worth a rebuild only if the optimisation really moved something.
+  double moved_xy = 0.0, moved_theta = 0.0;
+  for (size_t i = 0; i < job.nodes.size(); ++i) {
+    const Pose2D& a = job.nodes[i].pose;
+    const Pose2D& b = out.poses[i];
+    moved_xy = std::max(moved_xy, std::hypot(a.x - b.x, a.y - b.y));
+    moved_theta = std::max(moved_theta, std::abs(normalizeAngle(a.theta - b.theta)));
+  }
+  const LoopClosureOptions& o = options_.loop;
+  if (moved_xy < o.min_correction_xy && moved_theta < o.min_correction_theta)
+    return out;
+  out.correct = true;
+  ++out.stats.corrections;
+  const Pose2D& a = job.nodes.back().pose;
+  const Pose2D& b = out.poses.back();
+  out.stats.last_correction = std::hypot(a.x - b.x, a.y - b.y);
+  // The matching grid the filter goes on with: every scan at its optimised pose.
+  out.grid = OccupancyGrid(options_.resolution);
+  for (size_t i = 0; i < job.nodes.size(); ++i)
+    if (job.nodes[i].scan)
+      updateMap(toScanPoints(*job.nodes[i].scan), out.poses[i], options_.map, &out.grid);
+  return out;
+}
+
+bool LoopBackEnd::apply(const Outcome& out, ParticleFilter* filter) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closures_ = out.closures;
+    add(&stats_, out.stats);
+  }
+  if (!out.correct)
+    return false;
+  // Updates made since the search was taken follow the correction of its newest
+  // node rigidly, and are written into the rebuilt grid.
+  const std::vector<StampedPose> now = filter->bestTrajectory();
+  const std::vector<PosedScan> scans = filter->bestScans();
+  const size_t k = out.poses.size() - 1;
+  if (now.size() <= k)
+    return false;
+  const Pose2D fix = out.poses[k].compose(now[k].pose.inverse());
+  std::vector<Pose2D> poses = out.poses;
+  OccupancyGrid grid = out.grid;
+  for (size_t i = k + 1; i < now.size(); ++i) {
+    poses.push_back(fix.compose(now[i].pose));
+    if (scans[i].scan)
+      updateMap(toScanPoints(*scans[i].scan), poses.back(), options_.map, &grid);
+  }
+  filter->adoptCorrected(poses, grid);
+  return true;
+}
+
+bool LoopBackEnd::afterUpdate(size_t update, ParticleFilter* filter,
+                              const std::vector<std::array<double, 9>>& information) {
+  const LoopClosureOptions& o = options_.loop;
+  if (!o.enabled)
+    return false;
+  bool corrected = false;
+  std::optional<Outcome> ready;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (in_flight_ && update >= *in_flight_ + static_cast<size_t>(std::max(0, o.apply_delay))) {
+      if (wait_)
+        cv_.wait(lock, [this] { return outcome_.has_value(); });
+      if (outcome_) {
+        ready = std::move(outcome_);
+        outcome_.reset();
+        if (update > *in_flight_ + static_cast<size_t>(std::max(0, o.apply_delay)))
+          ++late_;
+        in_flight_.reset();
+      }
+    }
+  }
+  if (ready)
+    corrected = apply(*ready, filter);
+  const size_t interval = static_cast<size_t>(std::max(1, o.search_interval));
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!in_flight_ && update > 0 && update % interval == 0) {
+    Job job;
+    job.update = update;
+    job.generation = generation_;
+    job.nodes = snapshot(*filter, information);
+    job.closures = closures_;
+    job_ = std::move(job);
+    in_flight_ = update;
+    cv_.notify_all();
+  }
+  return corrected;
+}
+
+bool LoopBackEnd::finish(ParticleFilter* filter,
+                         const std::vector<std::array<double, 9>>& information) {
+  if (!options_.loop.enabled || !filter->initialized())
+    return false;
+  auto awaitOutcome = [this]() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    std::optional<Outcome> out;
+    if (in_flight_) {
+      cv_.wait(lock, [this] { return outcome_.has_value(); });
+      out = std::move(outcome_);
+      outcome_.reset();
+      in_flight_.reset();
+    }
+    return out;
+  };
+  bool corrected = false;
+  if (std::optional<Outcome> out = awaitOutcome())
+    corrected = apply(*out, filter);
+  // One more search, of the newest update, and an optimisation of everything.
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Job job;
+    job.update = filter->scanCount() - 1;
+    job.generation = generation_;
+    job.nodes = snapshot(*filter, information);
+    job.closures = closures_;
+    job.final = true;
+    job_ = std::move(job);
+    in_flight_ = filter->scanCount() - 1;
+  }
+  cv_.notify_all();
+  if (std::optional<Outcome> out = awaitOutcome())
+    corrected = apply(*out, filter) || corrected;
+  return corrected;
+}
+
+void LoopBackEnd::reset() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  ++generation_;
+  job_.reset();
+  outcome_.reset();
+  in_flight_.reset();
+  closures_.clear();
+  stats_ = LoopStats();
+  late_ = 0;
+}
+
+LoopStats LoopBackEnd::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+std::vector<LoopClosure> LoopBackEnd::closures() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return closures_;
+}
+
+size_t LoopBackEnd::late() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return late_;
+}
+
+}  // namespace minor

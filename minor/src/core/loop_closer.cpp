@@ -1,0 +1,356 @@
+#include "minor/loop_closer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "minor/pose_graph.h"
+#include "minor/rng.h"
+#include "minor/scan_matcher.h"
+
+namespace minor {
+
+namespace {
+
+constexpr size_t kCachedSubmaps = 3;
+constexpr int kMatchLevels = 7;               // blocks of up to 64 cells
+constexpr double kSearchSpacing = 0.1;        // m between the points a search uses
+constexpr double kExcludeXy = 0.3;            // m: the best match's neighbourhood ...
+constexpr double kExcludeTheta = 0.1;         // rad ... for the ambiguity check
+constexpr double kClosureUncertainty = 0.05;  // m, of a path through a closure
+// Information bounds: a standard deviation of 3 mm at best, 3 m at worst.
+constexpr double kMinInformation = 1.0 / (3.0 * 3.0);
+constexpr double kMaxInformation = 1.0 / (0.003 * 0.003);
+
+// The spread of a submap's likelihood field around each hit.
+constexpr double kFieldSigma = 0.075;  // m
+
+Eigen::Matrix3d toMatrix(const std::array<double, 9>& a) {
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      m(r, c) = a[r * 3 + c];
+  return m;
+}
+
+}  // namespace
+
+std::vector<Point2D> scanPointsWithin(const CompactScan& scan, double max_range, double spacing) {
+  std::vector<Point2D> out;
+  const double r2 = max_range * max_range, s2 = spacing * spacing;
+  for (size_t i = 0; i + 1 < scan.hits.size(); i += 2) {
+    const Point2D p{scan.hits[i], scan.hits[i + 1]};
+    const double dx = p.x - scan.origin_x, dy = p.y - scan.origin_y;
+    if (dx * dx + dy * dy > r2)
+      continue;
+    if (!out.empty()) {
+      const double ex = p.x - out.back().x, ey = p.y - out.back().y;
+      if (ex * ex + ey * ey < s2)
+        continue;
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+ScanPoints toScanPoints(const CompactScan& scan) {
+  ScanPoints p;
+  p.origin = {scan.origin_x, scan.origin_y};
+  for (size_t i = 0; i + 1 < scan.hits.size(); i += 2)
+    p.hits.push_back({scan.hits[i], scan.hits[i + 1]});
+  for (size_t i = 0; i + 1 < scan.clears.size(); i += 2)
+    p.clear_ends.push_back({scan.clears[i], scan.clears[i + 1]});
+  return p;
+}
+
+LoopCloser::LoopCloser(const LoopClosureOptions& options, const MapUpdateOptions& map,
+                       double resolution)
+    : options_(options), map_(map), resolution_(resolution) {}
+
+LoopCloser::Submap LoopCloser::buildSubmap(const std::vector<LoopNode>& nodes, int s) const {
+  const int first = s * options_.submap_size;
+  const int last = std::min(static_cast<int>(nodes.size()), first + options_.submap_size) - 1;
+  Submap sub{OccupancyGrid(resolution_), RenderGrid(resolution_, RenderOptions())};
+  const Pose2D anchor = nodes[static_cast<size_t>(first)].pose;
+  // The rays of the submap's scans, near hits only: far ones are noisy, and a
+  // submap must stay small.
+  for (int i = first; i <= last; ++i) {
+    const LoopNode& n = nodes[static_cast<size_t>(i)];
+    if (!n.scan)
+      continue;
+    CompactScan near;
+    near.origin_x = n.scan->origin_x;
+    near.origin_y = n.scan->origin_y;
+    for (const Point2D& p : scanPointsWithin(*n.scan, options_.max_range, 0.0)) {
+      near.hits.push_back(static_cast<float>(p.x));
+      near.hits.push_back(static_cast<float>(p.y));
+    }
+    sub.reach.add(anchor.between(n.pose), near);
+  }
+  // A likelihood field of the hits (Thrun's end-point model): how close each
+  // cell is to a cell where beams ended, as a Gaussian of that distance. The
+  // submap's scans are few and a far wall is hit sparsely: the field gives the
+  // search a smooth, wide enough target where a grid of hits would be a sieve.
+  const int radius = static_cast<int>(std::ceil(3.0 * kFieldSigma / resolution_));
+  const double inv2s2 = resolution_ * resolution_ / (2.0 * kFieldSigma * kFieldSigma);
+  std::vector<uint16_t> profile;
+  for (int d2 = 0; d2 <= 2 * radius * radius; ++d2)
+    profile.push_back(static_cast<uint16_t>(
+        std::lround(static_cast<double>(kCellUnknown) * (1.0 - std::exp(-d2 * inv2s2)))));
+  sub.reach.forEachTile([&](int tx, int ty) {
+    for (int c = 0; c < kTileCells; ++c) {
+      const int cx = (tx << kTileBits) | (c & kTileMask), cy = (ty << kTileBits) | (c >> kTileBits);
+      if (sub.reach.hits(cx, cy) == 0)
+        continue;
+      for (int dy = -radius; dy <= radius; ++dy)
+        for (int dx = -radius; dx <= radius; ++dx) {
+          const int d2 = dx * dx + dy * dy;
+          if (d2 > radius * radius)
+            continue;
+          uint16_t* v = sub.field.mutableCell(cx + dx, cy + dy);
+          *v = std::min(*v, profile[static_cast<size_t>(d2)]);
+        }
+    }
+  });
+  return sub;
+}
+
+const LoopCloser::Cached& LoopCloser::submap(const std::vector<LoopNode>& nodes, int s) {
+  const int first = s * options_.submap_size;
+  const int last = std::min(static_cast<int>(nodes.size()), first + options_.submap_size) - 1;
+  std::vector<Pose2D> rel;
+  const Pose2D anchor = nodes[static_cast<size_t>(first)].pose;
+  for (int i = first; i <= last; ++i)
+    rel.push_back(anchor.between(nodes[static_cast<size_t>(i)].pose));
+  for (auto it = cache_.begin(); it != cache_.end(); ++it) {
+    if (it->submap != s)
+      continue;
+    bool same = it->built_from.size() == rel.size();
+    for (size_t k = 0; same && k < rel.size(); ++k)
+      same = std::hypot(rel[k].x - it->built_from[k].x, rel[k].y - it->built_from[k].y) < 0.01 &&
+             std::abs(normalizeAngle(rel[k].theta - it->built_from[k].theta)) < 0.002;
+    if (same) {
+      cache_.splice(cache_.begin(), cache_, it);
+      return cache_.front();
+    }
+    cache_.erase(it);  // an optimisation moved its nodes: built again below
+    break;
+  }
+  Cached c{s, rel, buildSubmap(nodes, s), nullptr};
+  c.match = std::make_unique<MatchGrid>(c.grids.field, kMatchLevels);
+  cache_.push_front(std::move(c));
+  while (cache_.size() > kCachedSubmaps)
+    cache_.pop_back();
+  return cache_.front();
+}
+
+std::vector<LoopClosure> LoopCloser::search(const std::vector<LoopNode>& nodes, int j,
+                                            const std::vector<LoopClosure>& closures,
+                                            LoopStats* stats) {
+  std::vector<LoopClosure> found;
+  ++stats->searches;
+  const int n = static_cast<int>(nodes.size());
+  if (j <= 0 || j >= n || !nodes[static_cast<size_t>(j)].scan)
+    return found;
+  // Path length along the history, and the uncertainty accumulated from j to
+  // every node: Dijkstra over sequential steps (growing with distance) and the
+  // closures accepted so far (short cuts of small, fixed uncertainty).
+  std::vector<double> along(static_cast<size_t>(n), 0.0);
+  for (int i = 1; i < n; ++i) {
+    const Pose2D& a = nodes[static_cast<size_t>(i - 1)].pose;
+    const Pose2D& b = nodes[static_cast<size_t>(i)].pose;
+    along[static_cast<size_t>(i)] =
+        along[static_cast<size_t>(i - 1)] + std::hypot(b.x - a.x, b.y - a.y);
+  }
+  std::vector<std::vector<std::pair<int, double>>> shortcuts(static_cast<size_t>(n));
+  for (const LoopClosure& c : closures)
+    if (c.enabled && c.from < n && c.to < n) {
+      shortcuts[static_cast<size_t>(c.from)].push_back({c.to, kClosureUncertainty});
+      shortcuts[static_cast<size_t>(c.to)].push_back({c.from, kClosureUncertainty});
+    }
+  std::vector<double> travelled(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  travelled[static_cast<size_t>(j)] = 0.0;
+  queue.push({0.0, j});
+  while (!queue.empty()) {
+    const auto [d, i] = queue.top();
+    queue.pop();
+    if (d > travelled[static_cast<size_t>(i)])
+      continue;
+    auto relax = [&](int k, double w) {
+      if (k < 0 || k >= n || d + w >= travelled[static_cast<size_t>(k)])
+        return;
+      travelled[static_cast<size_t>(k)] = d + w;
+      queue.push({d + w, k});
+    };
+    if (i > 0)
+      relax(i - 1, along[static_cast<size_t>(i)] - along[static_cast<size_t>(i - 1)]);
+    if (i + 1 < n)
+      relax(i + 1, along[static_cast<size_t>(i + 1)] - along[static_cast<size_t>(i)]);
+    for (const auto& s : shortcuts[static_cast<size_t>(i)])
+      relax(s.first, s.second / std::max(options_.growth_xy, 1e-6));
+  }
+
+  // Candidate submaps: complete, far enough back along the path, near the scan.
+  const LoopNode& node = nodes[static_cast<size_t>(j)];
+  struct Candidate {
+    int submap;
+    double distance, uncertain;  // m to the nearest node; m of path without a tie
+  };
+  std::vector<Candidate> candidates;
+  const int size = std::max(1, options_.submap_size);
+  for (int s = 0; (s + 1) * size <= n; ++s) {
+    const int first = s * size, last = first + size - 1;
+    if (along[static_cast<size_t>(j)] - along[static_cast<size_t>(last)] < options_.min_travel)
+      continue;
+    double nearest = std::numeric_limits<double>::infinity();
+    double uncertain = std::numeric_limits<double>::infinity();
+    for (int i = first; i <= last; ++i) {
+      const Pose2D& p = nodes[static_cast<size_t>(i)].pose;
+      nearest = std::min(nearest, std::hypot(p.x - node.pose.x, p.y - node.pose.y));
+      uncertain = std::min(uncertain, travelled[static_cast<size_t>(i)]);
+    }
+    const double window = std::clamp(options_.min_xy + options_.growth_xy * uncertain,
+                                     options_.min_xy, options_.max_xy);
+    if (nearest <= window + 0.5 * options_.max_range)
+      candidates.push_back({s, nearest, uncertain});
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
+  if (static_cast<int>(candidates.size()) > options_.max_candidates)
+    candidates.resize(static_cast<size_t>(options_.max_candidates));
+
+  const std::vector<Point2D> points =
+      scanPointsWithin(*node.scan, options_.max_range, kSearchSpacing);
+  if (points.size() < 10)
+    return found;
+  for (const Candidate& c : candidates) {
+    ++stats->candidates;
+    const Cached& sub = submap(nodes, c.submap);
+    const int anchor = c.submap * size;
+    WindowSearch w;
+    w.centre = nodes[static_cast<size_t>(anchor)].pose.between(node.pose);
+    w.xy = std::clamp(options_.min_xy + options_.growth_xy * c.uncertain, options_.min_xy,
+                      options_.max_xy);
+    w.theta = std::clamp(options_.min_theta + options_.growth_theta * c.uncertain,
+                         options_.min_theta, options_.max_theta);
+    w.min_score = options_.min_score;
+    const WindowMatch best = searchWindow(*sub.match, points, w);
+    if (!best.found) {
+      ++stats->rejected_score;
+      continue;
+    }
+    // Refine below the search grid's cell and step on the submap itself.
+    ScanMatcherOptions refine;
+    refine.sigma_xy = resolution_ * 0.5;
+    refine.sigma_theta = 0.005;
+    refine.max_iterations = 200;
+    refine.failures_before_halving = 20;
+    refine.max_halvings = 3;
+    refine.coarse_halvings = 0;
+    Rng rng(mixSeed(static_cast<uint64_t>(j) * 7919 + static_cast<uint64_t>(c.submap)));
+    const MatchResult m = matchScan(sub.grids.field, points, best.pose, refine, &rng, nullptr);
+    // Overlap: the share of the scan's points in cells the submap's rays reached.
+    int known = 0;
+    const double inv = 1.0 / resolution_;
+    for (const Point2D& p : points) {
+      const Point2D q = m.pose.transform(p);
+      known += sub.grids.reach.visits(static_cast<int>(std::floor(q.x * inv)),
+                                      static_cast<int>(std::floor(q.y * inv))) > 0;
+    }
+    const double overlap = static_cast<double>(known) / static_cast<double>(points.size());
+    if (overlap < options_.min_overlap) {
+      ++stats->rejected_overlap;
+      continue;
+    }
+    // Another pose that fits nearly as well, away from this one: aliasing.
+    WindowSearch second = w;
+    second.min_score = options_.ambiguity * best.score;
+    second.exclude = best.pose;
+    second.exclude_xy = std::max(kExcludeXy, 3.0 * resolution_);
+    second.exclude_theta = kExcludeTheta;
+    if (searchWindow(*sub.match, points, second).found) {
+      ++stats->rejected_ambiguous;
+      continue;
+    }
+    LoopClosure closure;
+    closure.from = anchor;
+    closure.to = j;
+    closure.measurement = m.pose;
+    closure.score = best.score;
+    closure.overlap = overlap;
+    const double fit_weight = static_cast<double>(points.size()) / options_.match_temperature;
+    closure.information = boundedInformation(
+        toMatrix(matchHessian(sub.grids.field, points, m.pose, fit_weight, nullptr)),
+        kMinInformation, kMaxInformation);
+    ++stats->accepted;
+    found.push_back(closure);
+  }
+  return found;
+}
+
+bool LoopCloser::optimize(const std::vector<LoopNode>& nodes, std::vector<LoopClosure>* closures,
+                          std::vector<Pose2D>* poses, LoopStats* stats) const {
+  PoseGraph graph;
+  for (const LoopNode& n : nodes)
+    graph.addNode(n.pose);
+  for (size_t i = 1; i < nodes.size(); ++i) {
+    PoseGraphEdge e;
+    e.from = static_cast<int>(i - 1);
+    e.to = static_cast<int>(i);
+    const Pose2D& a = nodes[i - 1].pose;
+    e.measurement = a.between(nodes[i].pose);
+    // The match's curvature is in the map frame; the edge's error in a's.
+    Eigen::Matrix3d j = Eigen::Matrix3d::Identity();
+    const double c = std::cos(a.theta), s = std::sin(a.theta);
+    j(0, 0) = c, j(0, 1) = s, j(1, 0) = -s, j(1, 1) = c;
+    e.information = boundedInformation(j * toMatrix(nodes[i].information) * j.transpose(),
+                                       kMinInformation, kMaxInformation);
+    graph.addEdge(e);
+  }
+  const size_t first_closure = graph.edges().size();
+  for (const LoopClosure& lc : *closures) {
+    PoseGraphEdge e;
+    e.from = lc.from;
+    e.to = lc.to;
+    e.measurement = lc.measurement;
+    e.information = lc.information;
+    e.kind = PoseGraphEdge::Kind::kClosure;
+    e.enabled = lc.enabled && lc.from < static_cast<int>(nodes.size()) &&
+                lc.to < static_cast<int>(nodes.size());
+    graph.addEdge(e);
+  }
+  OptimizeOptions oo;
+  oo.closure_loss_scale = options_.loss_scale;
+  stats->disagree = false;
+  for (int round = 0; round < 5; ++round) {
+    ++stats->optimizations;
+    if (!graph.optimize(oo).ok)
+      return false;
+    // The worst closure that disagrees with the rest goes, and the graph again.
+    size_t worst = 0;
+    double worst_residual = 0.0;
+    for (size_t k = first_closure; k < graph.edges().size(); ++k) {
+      const PoseGraphEdge& e = graph.edges()[k];
+      const double r = e.enabled ? graph.residual(e) : 0.0;
+      (*closures)[k - first_closure].residual = r;
+      if (r > worst_residual) {
+        worst_residual = r;
+        worst = k;
+      }
+    }
+    stats->max_residual = worst_residual;
+    if (worst_residual <= options_.max_residual)
+      break;
+    graph.edges()[worst].enabled = false;
+    (*closures)[worst - first_closure].enabled = false;
+    ++stats->rejected_residual;
+    stats->disagree = true;
+  }
+  *poses = graph.poses();
+  return true;
+}
+
+}  // namespace minor
