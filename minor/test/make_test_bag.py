@@ -81,13 +81,14 @@ def true_pose(t, speed=SPEED):
     return x, y, theta
 
 
-def make_ranges(pose, rng=None):
-    """LDS-01-like ranges (float32, BEAMS) seen from base pose (x, y, theta)."""
+def make_ranges(pose, rng=None, beams=BEAMS):
+    """LDS-01-like ranges (float32, `beams` over a full turn) seen from base pose (x, y, theta)."""
     x, y, th = pose
     c, s = math.cos(th), math.sin(th)
     lx = x + c * LASER_MOUNT[0] - s * LASER_MOUNT[1]
     ly = y + s * LASER_MOUNT[0] + c * LASER_MOUNT[1]
-    angles = th + ANGLE_MIN + np.arange(BEAMS) * ANGLE_INCREMENT
+    increment = ANGLE_INCREMENT if beams == BEAMS else 2.0 * math.pi / beams
+    angles = th + ANGLE_MIN + np.arange(beams) * increment
     r = raycast(lx, ly, angles)
     if rng is not None:
         r = r + rng.normal(0.0, RANGE_NOISE, size=r.shape)
@@ -123,22 +124,24 @@ class Robot:
                      math.atan2(math.sin(oth + dth), math.cos(oth + dth)))
         self.truth = new
 
-    def ranges(self):
-        return make_ranges(self.truth, self.rng)
+    def ranges(self, beams=BEAMS):
+        return make_ranges(self.truth, self.rng, beams)
 
 
 # --- ROS messages -----------------------------------------------------------
 
-def make_scan(ranges, stamp, frame_id=LASER_FRAME):
+def make_scan(ranges, stamp, frame_id=LASER_FRAME, period=SCAN_PERIOD):
+    """A LaserScan of len(ranges) beams over a full turn, one turn per `period`."""
     from sensor_msgs.msg import LaserScan
+    beams = len(ranges)
     scan = LaserScan()
     scan.header.stamp = stamp
     scan.header.frame_id = frame_id
     scan.angle_min = ANGLE_MIN
     scan.angle_max = ANGLE_MAX
-    scan.angle_increment = ANGLE_INCREMENT
-    scan.scan_time = SCAN_PERIOD
-    scan.time_increment = SCAN_PERIOD / BEAMS
+    scan.angle_increment = ANGLE_INCREMENT if beams == BEAMS else 2.0 * math.pi / beams
+    scan.scan_time = period
+    scan.time_increment = period / beams if beams else 0.0
     scan.range_min = RANGE_MIN
     scan.range_max = RANGE_MAX
     scan.ranges = [float(r) for r in ranges]
@@ -195,24 +198,57 @@ class LivePublisher:
     """Publishes the synthetic run live: odom->base tf then a scan, every period.
 
     `inject(fn)` queues fn(good_scan) -> bad_scan; the result is published right
-    after the next good scan (same stamp unless fn changes it).
+    after the next good scan (same stamp unless fn changes it); up to
+    `injections_per_scan` queued ones go out after each good scan.
+    `replace(fn)` queues fn for a scan published instead of the next good one
+    (at its stamp, with its tf: a scan the node processes rather than finds stale).
+
+    Faults for the hardening tests, each taking effect from the next tf or scan:
+      beams          beams per scan over a full turn (default 360)
+      odom_tf        False: never publish odom->base (only the static mount)
+      beam_timing    False: time_increment 0 (a laser that does not time its beams,
+                     so that the node does not deskew)
+      odom_per_scan  odom->base tf messages per scan period (odometry faster than
+                     the laser, as on most robots; the scan goes out with every
+                     odom_per_scan-th one, at its stamp)
+      pause_odom(s)  publish no odom->base for s seconds (wall) while scans go on
+      shift_odom(dx, dy, dtheta)
+                     odometry jumps: from now on odom->base is composed after this
+                     offset (cumulative), as a faulty odometry source would do
+      skip_seq(k)    the next scan's header.seq is k higher than rospy's own
+                     count: k scans "lost before the node"
     """
 
-    def __init__(self, seed=1, period=SCAN_PERIOD, scan_topic="scan", speed=SPEED):
+    def __init__(self, seed=1, period=SCAN_PERIOD, scan_topic="scan", speed=SPEED,
+                 beams=BEAMS, odom_tf=True, odom_per_scan=1, injections_per_scan=1,
+                 beam_timing=True):
         import rospy
         import tf2_ros
         from sensor_msgs.msg import LaserScan
         self._rospy = rospy
         self.robot = Robot(seed, speed)
         self.period = period
+        self.beams = beams
+        self.odom_tf = odom_tf
+        self.beam_timing = beam_timing
+        self.odom_per_scan = max(1, int(odom_per_scan))
+        self.injections_per_scan = max(1, int(injections_per_scan))
         self.scan_pub = rospy.Publisher(scan_topic, LaserScan, queue_size=20)
         self.tf_pub = tf2_ros.TransformBroadcaster()
         self.static_pub = tf2_ros.StaticTransformBroadcaster()
         self.static_pub.sendTransform(static_mount(rospy.Time.now()))
         self._lock = threading.Lock()
         self._injections = []
-        self.scans_published = 0
+        self._replacements = []
+        self._odom_offset = (0.0, 0.0, 0.0)
+        self._odom_paused_until = 0.0   # wall time (time.time())
+        self._seq_skip = 0
+        self.scans_published = 0        # good scans
         self.injected_published = 0
+        self.replaced_published = 0     # scans published in place of a good one
+        self.odom_published = 0         # odom->base tf messages
+        self.scans_without_odom = 0     # good scans published while odometry was paused
+        self.seq_skipped = 0            # header.seq numbers skipped with skip_seq
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
 
@@ -228,32 +264,102 @@ class LivePublisher:
         with self._lock:
             self._injections.append(fn)
 
+    def replace(self, fn):
+        with self._lock:
+            self._replacements.append(fn)
+
     def pending(self):
         with self._lock:
-            return len(self._injections)
+            return len(self._injections) + len(self._replacements)
+
+    def pause_odom(self, seconds):
+        import time
+        with self._lock:
+            self._odom_paused_until = time.time() + seconds
+
+    def odom_paused(self):
+        import time
+        with self._lock:
+            return time.time() < self._odom_paused_until
+
+    def shift_odom(self, dx, dy, dtheta=0.0):
+        with self._lock:
+            self._odom_offset = compose(self._odom_offset, (dx, dy, dtheta))
+
+    def skip_seq(self, k):
+        with self._lock:
+            self._seq_skip += int(k)
+
+    def last_seq(self):
+        """header.seq of the last scan published (rospy's count, 0 before the first)."""
+        return self.scan_pub.impl.seq
+
+    def wait_for_subscribers(self, n=1, timeout=30.0):
+        """True once `n` subscribers are connected to the scan topic (wall timeout)."""
+        import time
+        deadline = time.time() + timeout
+        while self.scan_pub.get_num_connections() < n and time.time() < deadline:
+            time.sleep(0.05)
+        return self.scan_pub.get_num_connections() >= n
+
+    def odometry(self):
+        """odom->base as published now: the robot's odometry after the offset."""
+        with self._lock:
+            return compose(self._odom_offset, self.robot.odom)
 
     def _run(self):
+        import time
         rospy = self._rospy
-        rate = rospy.Rate(1.0 / self.period)
-        first = True
+        rate = rospy.Rate(self.odom_per_scan / self.period)
+        tick = 0
         while not self._stop.is_set() and not rospy.is_shutdown():
-            if not first:
-                self.robot.step(self.period)
-            first = False
+            if tick:
+                self.robot.step(self.period / self.odom_per_scan)
+            with_scan = tick % self.odom_per_scan == 0
+            tick += 1
             stamp = rospy.Time.now()
-            self.tf_pub.sendTransform(make_transform(ODOM_FRAME, BASE_FRAME, stamp, *self.robot.odom))
-            scan = make_scan(self.robot.ranges(), stamp)
-            self.scan_pub.publish(scan)
-            self.scans_published += 1
             with self._lock:
-                fn = self._injections.pop(0) if self._injections else None
-            if fn is not None:
-                self.scan_pub.publish(fn(copy.deepcopy(scan)))
-                self.injected_published += 1
+                paused = time.time() < self._odom_paused_until
+            if self.odom_tf and not paused:
+                self.tf_pub.sendTransform(
+                    make_transform(ODOM_FRAME, BASE_FRAME, stamp, *self.odometry()))
+                self.odom_published += 1
+            if with_scan:
+                scan = make_scan(self.robot.ranges(self.beams), stamp, period=self.period)
+                if not self.beam_timing:
+                    scan.time_increment = 0.0
+                with self._lock:
+                    skip, self._seq_skip = self._seq_skip, 0
+                    fns = self._injections[:self.injections_per_scan]
+                    del self._injections[:self.injections_per_scan]
+                    instead = self._replacements.pop(0) if self._replacements else None
+                if skip:
+                    # rospy numbers the messages of a topic itself (impl.seq + 1 on publish).
+                    self.scan_pub.impl.seq += skip
+                    self.seq_skipped += skip
+                if instead is not None:
+                    self.scan_pub.publish(instead(copy.deepcopy(scan)))
+                    self.replaced_published += 1
+                else:
+                    self.scan_pub.publish(scan)
+                    self.scans_published += 1
+                if paused:
+                    self.scans_without_odom += 1
+                for fn in fns:
+                    self.scan_pub.publish(fn(copy.deepcopy(scan)))
+                    self.injected_published += 1
             try:
                 rate.sleep()
             except rospy.ROSInterruptException:
                 break
+
+
+def compose(a, b):
+    """The 2D pose b expressed after pose a: a (+) b, both (x, y, theta)."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    th = a[2] + b[2]
+    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1],
+            math.atan2(math.sin(th), math.cos(th)))
 
 
 def main(argv):
