@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""rostest for issue 13.4 (see slam_node_no_odom_tf.test): no odometry tf at all.
+
+Before the hardening, the node took odometry to exist when the odom frame did,
+and its own map->odom made that frame exist: it waited for odom -> base forever
+and mapped nothing. Now odometry is used only when odom is above the base in tf;
+without it the node maps on scans alone.
+
+With the private parameter check_accounting true it also asserts that every scan
+received is accounted for: it is not so now (a known bug, reproduced by
+known_bugs/slam_node_no_odom_tf_accounting.test): the scans that arrived before
+the node gave up on odometry stay in its tf filter, waiting for odom -> base,
+neither processed nor counted under any cause.
+"""
+
+import sys
+import unittest
+
+import rospy
+import rostest
+import tf2_ros
+
+import make_test_bag  # beside this file: run as a script, its folder is on sys.path
+from node_probe import NodeProbe, wait_for
+
+NODE = "/minor"
+WAIT = 30.0
+MIN_KNOWN = 1000       # cells: well beyond a few hundred
+
+
+class NoOdomTfCheck(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("slam_node_no_odom_tf_check")
+        cls.check_accounting = rospy.get_param("~check_accounting", False)
+        cls.probe = probe = NodeProbe(NODE)
+        cls.tf_buffer = tf2_ros.Buffer()
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
+        rospy.wait_for_service("dynamic_map", timeout=WAIT)
+        cls.feed = make_test_bag.LivePublisher(seed=6, odom_tf=False)
+        cls.feed.wait_for_subscribers()
+        cls.feed.start()
+        wait_for(lambda: probe.particles >= 10, WAIT)
+        cls.first = probe.map_sample()
+        wait_for(lambda: probe.particles >= 25, WAIT)
+        cls.second = probe.map_sample()
+        cls.counts = probe.next_diagnostics()
+        cls.feed.stop()
+        cls.settled = probe.settled_counts()
+        print("maps %s %s\n%s\nusing odometry %s" % (cls.first, cls.second, cls.counts,
+                                                     probe.value("using odometry")))
+
+    def test_1_particles_published(self):
+        self.assertGreaterEqual(self.probe.particles, 25,
+                                "%d particle messages: the node does not map without "
+                                "odometry tf" % self.probe.particles)
+        self.assertEqual(self.feed.odom_published, 0)
+
+    def test_2_map_grows(self):
+        self.assertIsNotNone(self.first, "dynamic_map does not answer")
+        self.assertIsNotNone(self.second, "dynamic_map does not answer")
+        self.assertGreater(self.second[0], MIN_KNOWN)
+        self.assertGreater(self.second[0], self.first[0], "the map does not grow")
+
+    def test_3_diagnostics_say_no_odometry(self):
+        self.assertEqual(self.probe.value("using odometry"), "False")
+        self.assertEqual(self.probe.value("base frame"), make_test_bag.BASE_FRAME)
+        self.assertGreater(self.counts["scans processed (filter updates)"], 15)
+
+    def test_4_map_to_base_published(self):
+        # Without odometry the node's tf goes from map straight to the base.
+        self.assertTrue(self.tf_buffer.can_transform("map", make_test_bag.BASE_FRAME,
+                                                     rospy.Time(0), rospy.Duration(5.0)))
+
+    def test_5_every_scan_accounted_for(self):
+        if not self.check_accounting:
+            self.skipTest("a known bug: see known_bugs/slam_node_no_odom_tf_accounting.test")
+        c = self.settled
+        unaccounted = c["scans received"] - NodeProbe.accounted(c)
+        self.assertTrue(0 <= unaccounted <= 2,
+                        "%d of %d scans received are neither processed, gated nor counted "
+                        "under a cause: %s" % (unaccounted, c["scans received"], c))
+
+
+if __name__ == "__main__":
+    rostest.rosrun("minor", "slam_node_no_odom_tf_check", NoOdomTfCheck, sys.argv)
