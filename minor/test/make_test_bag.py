@@ -249,6 +249,7 @@ class LivePublisher:
         self.odom_published = 0         # odom->base tf messages
         self.scans_without_odom = 0     # good scans published while odometry was paused
         self.seq_skipped = 0            # header.seq numbers skipped with skip_seq
+        self.errors = []                # what injected or replacing functions raised
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
 
@@ -307,6 +308,15 @@ class LivePublisher:
         with self._lock:
             return compose(self._odom_offset, self.robot.odom)
 
+    def _apply(self, fn, scan):
+        """fn(copy of scan), or None (and the error kept) when it raises: a broken
+        test function must not stop the feed."""
+        try:
+            return fn(copy.deepcopy(scan))
+        except Exception as e:  # noqa: BLE001 - any error of the test's own function
+            self.errors.append(repr(e))
+            return None
+
     def _run(self):
         import time
         rospy = self._rospy
@@ -338,16 +348,20 @@ class LivePublisher:
                     self.scan_pub.impl.seq += skip
                     self.seq_skipped += skip
                 if instead is not None:
-                    self.scan_pub.publish(instead(copy.deepcopy(scan)))
-                    self.replaced_published += 1
+                    bad = self._apply(instead, scan)
+                    if bad is not None:
+                        self.scan_pub.publish(bad)
+                        self.replaced_published += 1
                 else:
                     self.scan_pub.publish(scan)
                     self.scans_published += 1
                 if paused:
                     self.scans_without_odom += 1
                 for fn in fns:
-                    self.scan_pub.publish(fn(copy.deepcopy(scan)))
-                    self.injected_published += 1
+                    bad = self._apply(fn, scan)
+                    if bad is not None:
+                        self.scan_pub.publish(bad)
+                        self.injected_published += 1
             try:
                 rate.sleep()
             except rospy.ROSInterruptException:
