@@ -27,7 +27,7 @@ import rospy
 import rostest
 
 import make_test_bag  # beside this file: run as a script, its folder is on sys.path
-from node_probe import LOST_UPSTREAM, RECEIVED, NodeProbe, wait_for
+from node_probe import LOST_UPSTREAM, RECEIVED, NodeProbe
 
 NODE = "/minor"
 WAIT = 30.0
