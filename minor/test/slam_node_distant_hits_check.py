@@ -12,8 +12,8 @@ The distant-hit scans replace good ones (a scan at a good one's stamp would be
 dropped as stale and prove nothing). By default the laser does not time its
 beams (time_increment 0). With the private parameter beam_timing true it does,
 as the LDS-01 does, and the node deskews each scan with odometry over its sweep:
-the sweep that spans a jump is then spread along it (a known bug, reproduced by
-known_bugs/slam_node_odom_jump_deskew.test, which also sets distant_hits false).
+the sweep that spans a jump was once spread along it; slam_node_odom_jump_deskew.test
+(beam_timing true, distant_hits false) keeps that from coming back.
 """
 
 import sys

@@ -10,13 +10,12 @@ well-formed mutants reach the filter, the others must be rejected. Seeded
 Before the hardening a few beams at 1e5 m under a range_max of 1e9 grew the map
 out to them (gigabytes), and a scan of 100000 beams was taken in whole.
 
-Left out by default: a stamp within tf's 30 s cache of the last representable
-time (secs 2^32 - 1). tf2's BufferCore::addTransformableRequest, which the
-node's tf filter calls, adds its cache time to the stamp and throws "Time is out
-of dual 32-bit range" on the receive thread: the node aborts (a known bug; the
-private parameter last_stamp true puts such a scan first, as
-known_bugs/slam_node_last_stamp.test does). The private parameter mutants
-(default 520) sets how many mutants go out.
+First of all goes a scan stamped within tf's 30 s cache of the last
+representable time (secs 2^32 - 1): tf2's BufferCore::addTransformableRequest,
+which the node's tf filter calls, adds its cache time to the stamp and throws
+"Time is out of dual 32-bit range", which once aborted the node from its
+receive thread (private parameter last_stamp, default true). The private
+parameter mutants (default 520) sets how many mutants go out.
 """
 
 import math
@@ -150,7 +149,7 @@ class FuzzCheck(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node("slam_node_fuzz_check")
         cls.n_mutants = rospy.get_param("~mutants", MUTANTS)
-        with_last_stamp = rospy.get_param("~last_stamp", False)
+        with_last_stamp = rospy.get_param("~last_stamp", True)
         cls.probe = probe = NodeProbe(NODE)
         rospy.wait_for_service("dynamic_map", timeout=WAIT)
         cls.feed = make_test_bag.LivePublisher(seed=8, injections_per_scan=PER_SCAN)

@@ -5,10 +5,10 @@ Before the hardening, every timer of the node ran on ROS time, which stands at 0
 without /clock: no diagnostics, no word of what was wrong. Now a wall timer warns
 about the missing /clock and forces the diagnostics out.
 
-The WARN is asserted only with the private parameter check_rosout true: it never
-comes now (a known bug, reproduced by known_bugs/slam_node_no_clock_warning.test).
-ROS_WARN_THROTTLE throttles on ROS time, which stands at 0 without /clock, and
-rosconsole's check (last + period <= now, or now < last) is then never true.
+The WARN is asserted unless the private parameter check_rosout is false. It
+once never came: ROS_WARN_THROTTLE throttles on ROS time, which stands at 0
+without /clock (rosconsole's check, last + period <= now, is then never true);
+the node now throttles that warning on wall time.
 
 This checker runs under use_sim_time too: it waits in wall time only (time.time,
 never rospy's sleeps or timeouts, which would wait for /clock as well).
@@ -32,7 +32,7 @@ class NoClockCheck(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("slam_node_no_clock_check")
-        cls.check_rosout = rospy.get_param("~check_rosout", False)
+        cls.check_rosout = rospy.get_param("~check_rosout", True)
         cls.probe = probe = NodeProbe(NODE)
         # The node is up once it answers a ping (wall-time XML-RPC).
         wait_for(probe.alive, 30.0, step=0.2)
@@ -50,7 +50,7 @@ class NoClockCheck(unittest.TestCase):
 
     def test_1_warns_about_clock(self):
         if not self.check_rosout:
-            self.skipTest("a known bug: see known_bugs/slam_node_no_clock_warning.test")
+            self.skipTest("check_rosout is false")
         self.assertTrue(self.probe.warned("/clock"),
                         "no WARN naming /clock from %s within %.0f s; got %s"
                         % (NODE, self.waited, self.probe.warnings))

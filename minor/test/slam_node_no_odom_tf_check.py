@@ -6,11 +6,10 @@ and its own map->odom made that frame exist: it waited for odom -> base forever
 and mapped nothing. Now odometry is used only when odom is above the base in tf;
 without it the node maps on scans alone.
 
-With the private parameter check_accounting true it also asserts that every scan
-received is accounted for: it is not so now (a known bug, reproduced by
-known_bugs/slam_node_no_odom_tf_accounting.test): the scans that arrived before
-the node gave up on odometry stay in its tf filter, waiting for odom -> base,
-neither processed nor counted under any cause.
+Unless the private parameter check_accounting is false it also asserts that
+every scan received is accounted for. Once, the scans that arrived before the
+node gave up on odometry stayed in its tf filter for ever, waiting for odom ->
+base, counted under no cause; now they are dropped as "dropped waiting for tf".
 """
 
 import sys
@@ -32,7 +31,7 @@ class NoOdomTfCheck(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("slam_node_no_odom_tf_check")
-        cls.check_accounting = rospy.get_param("~check_accounting", False)
+        cls.check_accounting = rospy.get_param("~check_accounting", True)
         cls.probe = probe = NodeProbe(NODE)
         cls.tf_buffer = tf2_ros.Buffer()
         cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
@@ -74,7 +73,7 @@ class NoOdomTfCheck(unittest.TestCase):
 
     def test_5_every_scan_accounted_for(self):
         if not self.check_accounting:
-            self.skipTest("a known bug: see known_bugs/slam_node_no_odom_tf_accounting.test")
+            self.skipTest("check_accounting is false")
         c = self.settled
         unaccounted = c["scans received"] - NodeProbe.accounted(c)
         self.assertTrue(0 <= unaccounted <= 2,

@@ -17,6 +17,9 @@ constexpr double kJumpBack = 1.0;  // s
 // close together, are a new run (one stale scan is not).
 constexpr size_t kJumpEvidence = 5;
 constexpr double kHeldMaxGap = 5.0;  // s between consecutive held scans
+// Slack over the odometry speed limits within one sweep.
+constexpr double kSweepSlackXy = 0.05;     // m
+constexpr double kSweepSlackTheta = 0.05;  // rad
 
 std::string seconds(double s) {
   char buf[32];
@@ -82,7 +85,14 @@ Pose2D ScanProcessor::sweepMotion(const sensor_msgs::LaserScan& scan, const tf2:
   try {
     const Pose2D at_end = poseFromTransform(
         tf.lookupTransform(params_.odom_frame, params_.base_frame, end).transform);
-    return odom->between(at_end);
+    const Pose2D sweep = odom->between(at_end);
+    // Odometry that jumps during the sweep would spread the scan along the jump:
+    // the same plausibility as between scans (the jump itself is caught there).
+    const double dt = (end - scan.header.stamp).toSec();
+    if (std::hypot(sweep.x, sweep.y) > params_.slam.max_odom_speed * dt + kSweepSlackXy ||
+        std::abs(sweep.theta) > params_.slam.max_odom_turn_rate * dt + kSweepSlackTheta)
+      return Pose2D();
+    return sweep;
   } catch (const tf2::TransformException&) {
     return Pose2D();  // odometry not there yet for the sweep's end
   }

@@ -19,12 +19,24 @@ namespace {
 // Frames and clocks take a moment to appear when everything starts at once;
 // complain only when they are still missing after this long.
 constexpr double kStartupGrace = 3.0;  // s (wall)
+// Stamps later than this (2100-01-01) are refused before tf sees them.
+constexpr uint32_t kLatestStampSec = 4102444800u;
 // The ROS clock going back by more than this is a new run (a bag played again).
 constexpr double kClockJumpBack = 1.0;  // s
 // The subscriber's own queue: deep, because its callback only hands scans on.
 constexpr uint32_t kSubscriberQueue = 100;
 // How long the processing thread waits for odometry at a sweep's end (deskew).
 constexpr double kSweepTfWait = 0.2;  // s
+
+// A warning at most every `period` seconds of wall time, whatever ROS time does.
+template <typename... Args>
+void warnEvery(ros::WallTime* last, double period, const char* format, Args... args) {
+  const ros::WallTime now = ros::WallTime::now();
+  if (!last->isZero() && (now - *last).toSec() < period)
+    return;
+  *last = now;
+  ROS_WARN(format, args...);
+}
 
 const char* reasonText(tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
   switch (reason) {
@@ -134,6 +146,12 @@ void SlamNode::setTargetFrames(const std::string& base, bool with_odom) {
   std::vector<std::string> frames = {base};
   if (with_odom)
     frames.push_back(params_.odom_frame);
+  // The scans waiting for the old frames would wait for ever: they go, counted.
+  if (filter_entered_ > filter_left_) {
+    drops_.tf_wait += filter_entered_ - filter_left_;
+    filter_left_ = filter_entered_;
+  }
+  scan_filter_->clear();
   scan_filter_->setTargetFrames(frames);
   filter_base_frame_ = base;
   filter_with_odom_ = with_odom;
@@ -172,13 +190,34 @@ void SlamNode::onScan(const sensor_msgs::LaserScan::ConstPtr& scan) {
       }
     }
   }
-  scan_filter_->add(scan);  // its callbacks come back through the receive queue
+  // tf2 adds its cache length to a stamp and throws when that leaves ros::Time's
+  // range: such a stamp is nonsense anyway.
+  if (scan->header.stamp.sec > kLatestStampSec) {
+    std::lock_guard<std::mutex> lock(receive_mutex_);
+    ++drops_.bad_stamp;
+    warnEvery(&warned_bad_stamp_, 5.0, "minor: scan stamped %u s (beyond year 2100); dropped",
+              scan->header.stamp.sec);
+    return;
+  }
+  try {
+    {
+      std::lock_guard<std::mutex> lock(receive_mutex_);
+      ++filter_entered_;
+    }
+    scan_filter_->add(scan);  // its callbacks come back through the receive queue
+  } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> lock(receive_mutex_);
+    ++drops_.bad_stamp;
+    warnEvery(&warned_bad_stamp_, 5.0, "minor: scan at %.3f dropped: %s",
+              scan->header.stamp.toSec(), e.what());
+  }
 }
 
 void SlamNode::onTfFailure(const sensor_msgs::LaserScan::ConstPtr& scan,
                            tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
   std::lock_guard<std::mutex> lock(receive_mutex_);
   ++drops_.tf_wait;
+  ++filter_left_;
   ROS_WARN_THROTTLE(5.0, "minor: scan at %.3f in frame '%s' dropped: %s (waiting for %s%s%s)",
                     scan->header.stamp.toSec(), scan->header.frame_id.c_str(), reasonText(reason),
                     filter_base_frame_.c_str(), filter_with_odom_ ? " and " : "",
@@ -186,10 +225,13 @@ void SlamNode::onTfFailure(const sensor_msgs::LaserScan::ConstPtr& scan,
 }
 
 void SlamNode::onScanWithTf(const sensor_msgs::LaserScan::ConstPtr& scan) {
-  if (paused_) {
+  {
     std::lock_guard<std::mutex> lock(receive_mutex_);
-    ++drops_.paused;
-    return;
+    ++filter_left_;
+    if (paused_) {
+      ++drops_.paused;
+      return;
+    }
   }
   std::lock_guard<std::mutex> lock(queue_mutex_);
   // Oldest stamp first: the message filter may release held scans out of order.
@@ -451,11 +493,12 @@ void SlamNode::publishTransform(const ros::TimerEvent&) {
 
 void SlamNode::onWallTick(const ros::WallTimerEvent&) {
   const ros::Time now = ros::Time::now();
+  // Throttled on wall time: ROS_*_THROTTLE counts ROS time, which stands still here.
   if (ros::Time::isSimTime() && now.isZero() &&
       (ros::WallTime::now() - start_wall_).toSec() > kStartupGrace)
-    ROS_WARN_THROTTLE(10.0,
-                      "minor: use_sim_time is true but no /clock has arrived: nothing is mapped "
-                      "or published until one does (rosbag play --clock, or use_sim_time false)");
+    warnEvery(&warned_no_clock_, 10.0,
+              "minor: use_sim_time is true but no /clock has arrived: nothing is mapped "
+              "or published until one does (rosbag play --clock, or use_sim_time false)");
   // The clock went back (a bag played again): the next older scan starts a new map.
   if (!last_now_.isZero() && now + ros::Duration(kClockJumpBack) < last_now_) {
     std::lock_guard<std::mutex> lock(state_mutex_);
@@ -512,11 +555,12 @@ bool SlamNode::pauseService(std_srvs::SetBool::Request& req, std_srvs::SetBool::
 
 void SlamNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   NodeDrops drops;
-  size_t received;
+  size_t received, waiting;
   {
     std::lock_guard<std::mutex> lock(receive_mutex_);
     drops = drops_;
     received = scans_received_;
+    waiting = filter_entered_ - filter_left_;
     const ros::WallTime now = ros::WallTime::now();
     const double window = (now - rate_window_start_).toSec();
     if (window >= 1.0) {
@@ -531,8 +575,8 @@ void SlamNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   size_t tiles = 0;
   for (const Particle& p : pf.particles())
     tiles += p.map.tileCount();
-  const size_t lost = drops.lost_upstream + drops.tf_wait + drops.queue_full + c.rejected +
-                      c.no_tf + c.stale + c.odom_jumps;
+  const size_t lost = drops.lost_upstream + drops.tf_wait + drops.queue_full + drops.bad_stamp +
+                      c.rejected + c.no_tf + c.stale + c.odom_jumps;
   if (ros::Time::isSimTime() && ros::Time::now().isZero())
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "use_sim_time is set but no /clock");
   else if (paused_)
@@ -555,6 +599,8 @@ void SlamNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("dropped waiting for tf", drops.tf_wait);
   stat.add("dropped, processing queue full", drops.queue_full);
   stat.add("dropped while paused", drops.paused);
+  stat.add("dropped, stamp out of range", drops.bad_stamp);
+  stat.add("waiting for tf now", waiting);
   stat.add("rejected (malformed)", c.rejected);
   stat.add("no transform at the stamp", c.no_tf);
   stat.add("stale (older than the last)", c.stale);

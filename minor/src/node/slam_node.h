@@ -37,6 +37,7 @@ struct NodeDrops {
   size_t tf_wait = 0;        // the message filter gave up waiting for tf
   size_t queue_full = 0;     // the processing queue was full: the oldest was dropped
   size_t paused = 0;         // arrived while ~pause was on
+  size_t bad_stamp = 0;      // stamped beyond what tf can take
 };
 
 class SlamNode {
@@ -132,6 +133,8 @@ class SlamNode {
   std::string filter_base_frame_;
   bool filter_with_odom_ = false;
   bool base_fallback_checked_ = false;
+  size_t filter_entered_ = 0, filter_left_ = 0;  // scans into and out of the tf filter
+  ros::WallTime warned_bad_stamp_, warned_no_clock_;
 
   // Main-thread bookkeeping.
   std::atomic<bool> paused_{false};
