@@ -42,6 +42,12 @@ class LoopBackEnd {
   /// Forgets every closure; a search in flight is discarded.
   void reset();
 
+  /// The best history as the pose graph has it: the poses of the last
+  /// optimisation the filter was not corrected to (it is then only moved where
+  /// it stands), later updates carried along rigidly; the filter's own otherwise.
+  /// What the map users see and the trajectory are drawn from.
+  std::vector<PosedScan> globalHistory(const ParticleFilter& filter) const;
+
   LoopStats stats() const;
   std::vector<LoopClosure> closures() const;
   /// Live: searches whose result came later than apply_delay updates.
@@ -60,7 +66,8 @@ class LoopBackEnd {
     unsigned generation = 0;
     std::vector<LoopClosure> closures;
     LoopStats stats;
-    bool correct = false;  // the filter should adopt `poses` and `grid`
+    bool optimized = false;  // `poses` holds the optimised graph
+    bool correct = false;    // the filter should adopt `poses` and `grid`
     std::vector<Pose2D> poses;
     OccupancyGrid grid;
   };
@@ -83,6 +90,7 @@ class LoopBackEnd {
   std::optional<size_t> in_flight_;  // the update of the search not applied yet
   unsigned generation_ = 0;
   std::vector<LoopClosure> closures_;
+  std::vector<Pose2D> optimized_;  // see globalHistory()
   LoopStats stats_;
   size_t late_ = 0;
   std::thread worker_;

@@ -49,10 +49,12 @@ struct LoopClosureOptions {
   /// filter: live the search runs meanwhile on its own thread; offline the run
   /// waits for it there, so that live and offline give the same map.
   int apply_delay = 8;
-  /// Below this correction of the newest pose and of any pose the filter is not
-  /// rebuilt: the closures are kept for the next optimisation.
-  double min_correction_xy = 0.03;     // m
-  double min_correction_theta = 0.01;  // rad
+  /// The filter is corrected (its history moved to the optimised poses, its
+  /// grid rebuilt from them, its particles drawn from the result) only when the
+  /// optimisation moves its newest pose this far; otherwise the published map
+  /// and the trajectory follow the optimised graph and the filter its own map.
+  double min_correction_xy = 0.1;       // m
+  double min_correction_theta = 0.035;  // rad
   /// The temperature of the match cost whose curvature gives edge information.
   double match_temperature = 7.0;
 };
@@ -79,7 +81,9 @@ struct LoopClosure {
 /// What the searches and optimisations did, for /diagnostics and the summary.
 struct LoopStats {
   size_t searches = 0, candidates = 0, accepted = 0;
-  size_t rejected_score = 0, rejected_overlap = 0, rejected_ambiguous = 0, rejected_residual = 0;
+  size_t rejected_score = 0, rejected_edge = 0, rejected_overlap = 0, rejected_ambiguous = 0;
+  size_t rejected_disagree = 0;  // with another closure of the same scan
+  size_t rejected_residual = 0;  // after optimisation
   size_t optimizations = 0, corrections = 0;
   double max_residual = 0.0;     // of the enabled closures after the last optimisation
   double last_correction = 0.0;  // m, of the newest pose

@@ -49,6 +49,10 @@ class Mapper {
   /// graph, applied (offline, before the trajectory and the map are written).
   void finish();
 
+  /// The best history with the poses the pose graph gives them: what the map
+  /// users see is drawn from (the filter's own history without loop closure).
+  std::vector<PosedScan> globalHistory() const { return loop_.globalHistory(filter_); }
+
   /// Loop closure so far (accepted, rejected, residuals).
   LoopStats loopStats() const { return loop_.stats(); }
   std::vector<LoopClosure> loopClosures() const { return loop_.closures(); }

@@ -14,6 +14,8 @@ void add(LoopStats* total, const LoopStats& s) {
   total->candidates += s.candidates;
   total->accepted += s.accepted;
   total->rejected_score += s.rejected_score;
+  total->rejected_edge += s.rejected_edge;
+  total->rejected_disagree += s.rejected_disagree;
   total->rejected_overlap += s.rejected_overlap;
   total->rejected_ambiguous += s.rejected_ambiguous;
   total->rejected_residual += s.rejected_residual;
@@ -98,22 +100,21 @@ LoopBackEnd::Outcome LoopBackEnd::run(const Job& job) {
     return out;
   if (!closer_.optimize(job.nodes, &out.closures, &out.poses, &out.stats))
     return out;
-  // Worth a rebuild only if the optimisation really moved something.
-  double moved_xy = 0.0, moved_theta = 0.0;
-  for (size_t i = 0; i < job.nodes.size(); ++i) {
-    const Pose2D& a = job.nodes[i].pose;
-    const Pose2D& b = out.poses[i];
-    moved_xy = std::max(moved_xy, std::hypot(a.x - b.x, a.y - b.y));
-    moved_theta = std::max(moved_theta, std::abs(normalizeAngle(a.theta - b.theta)));
-  }
+  out.optimized = true;
+  // The filter goes on with its own map unless the optimisation moved where it
+  // is now: its map is consistent with itself, and collapsing the particles onto
+  // one corrected history costs them the diversity they need where odometry
+  // lies. The published map and the trajectory follow the optimised poses anyway.
+  const Pose2D& was = job.nodes.back().pose;
+  const Pose2D& now = out.poses.back();
+  const double moved_xy = std::hypot(was.x - now.x, was.y - now.y);
+  const double moved_theta = std::abs(normalizeAngle(was.theta - now.theta));
+  out.stats.last_correction = moved_xy;
   const LoopClosureOptions& o = options_.loop;
-  if (moved_xy < o.min_correction_xy && moved_theta < o.min_correction_theta)
+  if (!job.final && moved_xy < o.min_correction_xy && moved_theta < o.min_correction_theta)
     return out;
   out.correct = true;
   ++out.stats.corrections;
-  const Pose2D& a = job.nodes.back().pose;
-  const Pose2D& b = out.poses.back();
-  out.stats.last_correction = std::hypot(a.x - b.x, a.y - b.y);
   // The matching grid the filter goes on with: every scan at its optimised pose.
   out.grid = OccupancyGrid(options_.resolution);
   for (size_t i = 0; i < job.nodes.size(); ++i)
@@ -127,6 +128,8 @@ bool LoopBackEnd::apply(const Outcome& out, ParticleFilter* filter) {
     std::lock_guard<std::mutex> lock(mutex_);
     closures_ = out.closures;
     add(&stats_, out.stats);
+    if (out.optimized && !out.correct)
+      optimized_ = out.poses;  // the global view, over the filter's own history
   }
   if (!out.correct)
     return false;
@@ -146,7 +149,22 @@ bool LoopBackEnd::apply(const Outcome& out, ParticleFilter* filter) {
       updateMap(toScanPoints(*scans[i].scan), poses.back(), options_.map, &grid);
   }
   filter->adoptCorrected(poses, grid);
+  std::lock_guard<std::mutex> lock(mutex_);
+  optimized_.clear();  // the filter's history is the optimised one now
   return true;
+}
+
+std::vector<PosedScan> LoopBackEnd::globalHistory(const ParticleFilter& filter) const {
+  std::vector<PosedScan> scans = filter.bestScans();
+  std::lock_guard<std::mutex> lock(mutex_);
+  const size_t k = optimized_.size();
+  if (k == 0 || scans.size() < k)
+    return scans;
+  // Later updates follow the correction of the last optimised one rigidly.
+  const Pose2D fix = optimized_[k - 1].compose(scans[k - 1].pose.inverse());
+  for (size_t i = 0; i < scans.size(); ++i)
+    scans[i].pose = i < k ? optimized_[i] : fix.compose(scans[i].pose);
+  return scans;
 }
 
 bool LoopBackEnd::afterUpdate(size_t update, ParticleFilter* filter,
@@ -226,6 +244,7 @@ bool LoopBackEnd::finish(ParticleFilter* filter,
 void LoopBackEnd::reset() {
   std::unique_lock<std::mutex> lock(mutex_);
   ++generation_;
+  optimized_.clear();
   job_.reset();
   outcome_.reset();
   in_flight_.reset();

@@ -19,6 +19,11 @@ constexpr double kSearchSpacing = 0.1;        // m between the points a search u
 constexpr double kExcludeXy = 0.3;            // m: the best match's neighbourhood ...
 constexpr double kExcludeTheta = 0.1;         // rad ... for the ambiguity check
 constexpr double kClosureUncertainty = 0.05;  // m, of a path through a closure
+// Share of the window beyond which a best match counts as on its edge.
+constexpr double kEdge = 0.8;
+// Closures of one scan to several submaps must move it alike, within this.
+constexpr double kAgreeXy = 0.2;      // m
+constexpr double kAgreeTheta = 0.05;  // rad
 // Information bounds: a standard deviation of 3 mm at best, 3 m at worst.
 constexpr double kMinInformation = 1.0 / (3.0 * 3.0);
 constexpr double kMaxInformation = 1.0 / (0.003 * 0.003);
@@ -242,6 +247,13 @@ std::vector<LoopClosure> LoopCloser::search(const std::vector<LoopNode>& nodes, 
       ++stats->rejected_score;
       continue;
     }
+    // An optimum on the window's edge may be the slope of one outside it.
+    if (std::abs(best.pose.x - w.centre.x) > kEdge * w.xy ||
+        std::abs(best.pose.y - w.centre.y) > kEdge * w.xy ||
+        std::abs(normalizeAngle(best.pose.theta - w.centre.theta)) > kEdge * w.theta) {
+      ++stats->rejected_edge;
+      continue;
+    }
     // Refine below the search grid's cell and step on the submap itself.
     ScanMatcherOptions refine;
     refine.sigma_xy = resolution_ * 0.5;
@@ -285,9 +297,31 @@ std::vector<LoopClosure> LoopCloser::search(const std::vector<LoopNode>& nodes, 
     closure.information = boundedInformation(
         toMatrix(matchHessian(sub.grids.field, points, m.pose, fit_weight, nullptr)),
         kMinInformation, kMaxInformation);
-    ++stats->accepted;
     found.push_back(closure);
   }
+  // Closures of this scan to several submaps say where it is; one that moves it
+  // otherwise than the others is a false one (the submaps' own poses agree to
+  // within what the filter keeps). The one that moves it least is trusted.
+  if (found.size() > 1) {
+    auto correction = [&](const LoopClosure& c) {
+      return node.pose.between(nodes[static_cast<size_t>(c.from)].pose.compose(c.measurement));
+    };
+    std::sort(found.begin(), found.end(), [&](const LoopClosure& a, const LoopClosure& b) {
+      const Pose2D ca = correction(a), cb = correction(b);
+      return std::hypot(ca.x, ca.y) < std::hypot(cb.x, cb.y);
+    });
+    const Pose2D ref = correction(found.front());
+    std::vector<LoopClosure> agreeing;
+    for (const LoopClosure& c : found) {
+      const Pose2D d = ref.between(correction(c));
+      if (std::hypot(d.x, d.y) <= kAgreeXy && std::abs(d.theta) <= kAgreeTheta)
+        agreeing.push_back(c);
+      else
+        ++stats->rejected_disagree;
+    }
+    found.swap(agreeing);
+  }
+  stats->accepted += found.size();
   return found;
 }
 

@@ -118,7 +118,12 @@ std::vector<StampedPose> Mapper::trajectory() {
   flushTracking();
   std::vector<ScanStamp> scans = records_;
   spliceTracked(tracked_, &scans);
-  return denseTrajectory(scans, filter_.bestTrajectory());
+  // The filter's updates at the poses the graph gives them.
+  std::vector<StampedPose> history = filter_.bestTrajectory();
+  const std::vector<PosedScan> global = globalHistory();
+  for (size_t i = 0; i < history.size() && i < global.size(); ++i)
+    history[i].pose = global[i].pose;
+  return denseTrajectory(scans, history);
 }
 
 }  // namespace minor

@@ -207,7 +207,7 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
   std::string message;
   // Cast once into tiles and streamed into the files: no dense copy of the map.
   MapRenderer renderer(params_.slam.resolution, renderOptions(params_));
-  renderer.sync(pf.bestScans());
+  renderer.sync(mapper.globalHistory());
 
   const bool saved =
       saveMapFiles(occupancyRows(renderer.grid()), pf.best().map, out_dir + "/map", xy, &message);
@@ -233,7 +233,8 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
       "%.1f\ndata_duration_s: %.3f\n"
       "real_time_factor: %.1f\npeak_rss_mb: %.1f\n"
       "loop_searches: %zu\nloop_candidates: %zu\nloop_closures_accepted: %zu\n"
-      "loop_rejected_score: %zu\nloop_rejected_overlap: %zu\nloop_rejected_ambiguous: %zu\n"
+      "loop_rejected_score: %zu\nloop_rejected_edge: %zu\nloop_rejected_overlap: %zu\n"
+      "loop_rejected_ambiguous: %zu\nloop_rejected_disagree: %zu\n"
       "loop_rejected_residual: %zu\nloop_optimizations: %zu\nloop_corrections: %zu\n"
       "loop_max_residual: %.2f\nloop_closures_disagree: %s\n",
       c.scans, updates, sc.rejected, sc.no_tf, sc.stale, sc.odom_jumps, sc.time_jumps,
@@ -241,8 +242,8 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
       static_cast<double>(c.mutations) /
           std::max<double>(1.0, static_cast<double>(sc.processed) * params_.slam.particles),
       params_.slam.particles, wall_time_, c.scans / wall, duration, duration / wall, peakRssMb(),
-      loop.searches, loop.candidates, loop.accepted, loop.rejected_score, loop.rejected_overlap,
-      loop.rejected_ambiguous, loop.rejected_residual, loop.optimizations, loop.corrections,
+      loop.searches, loop.candidates, loop.accepted, loop.rejected_score, loop.rejected_edge,
+      loop.rejected_overlap, loop.rejected_ambiguous, loop.rejected_disagree, loop.rejected_residual, loop.optimizations, loop.corrections,
       loop.max_residual, loop.disagree ? "true" : "false");
   if (!writeFileAtomically(out_dir + "/summary.yaml", summary, error) ||
       !writeFileAtomically(out_dir + "/params.yaml", formatParams(params_), error))

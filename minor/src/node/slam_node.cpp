@@ -351,7 +351,7 @@ void SlamNode::syncRender() {
   std::vector<PosedScan> scans;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    scans = processor_.filter().bestScans();
+    scans = processor_.mapper().globalHistory();
   }
   // Outside the lock: the scans are shared, immutable, and kept alive here.
   renderer_.sync(scans);
@@ -368,6 +368,9 @@ void SlamNode::publishTrajectory() {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     history = processor_.filter().bestTrajectory();
+    const std::vector<PosedScan> global = processor_.mapper().globalHistory();
+    for (size_t i = 0; i < history.size() && i < global.size(); ++i)
+      history[i].pose = global[i].pose;
   }
   nav_msgs::Path path;
   path.header.frame_id = params_.map_frame;
