@@ -27,6 +27,8 @@ match_temperature: 7
 match_prior: true
 prior_min_xy: 0.1
 prior_min_theta: 0.1
+odom_reversal_proposal: 0
+odom_reversal_prior: 0
 odom_alpha1: 0.1
 odom_alpha2: 0.05
 odom_alpha3: 0.1
@@ -55,8 +57,8 @@ loop_max_residual: 4
 loop_max_range: 25
 loop_max_candidates: 2
 loop_apply_delay: 8
-loop_min_correction_xy: 0.03
-loop_min_correction_theta: 0.01
+loop_min_correction_xy: 0.1
+loop_min_correction_theta: 0.035
 occupied_threshold: 0.25
 occupied_peak_fraction: 0.4
 occupied_peak_radius: 2

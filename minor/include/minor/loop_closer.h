@@ -85,6 +85,7 @@ struct LoopStats {
   size_t rejected_disagree = 0;  // with another closure of the same scan
   size_t rejected_residual = 0;  // after optimisation
   size_t optimizations = 0, corrections = 0;
+  size_t submaps_built = 0;      // built for a search (the rest came from the cache)
   double max_residual = 0.0;     // of the enabled closures after the last optimisation
   double last_correction = 0.0;  // m, of the newest pose
   bool disagree = false;         // closures were dropped for disagreeing with the rest
@@ -124,7 +125,7 @@ class LoopCloser {
     Submap grids;
     std::unique_ptr<MatchGrid> match;
   };
-  const Cached& submap(const std::vector<LoopNode>& nodes, int s);
+  const Cached& submap(const std::vector<LoopNode>& nodes, int s, LoopStats* stats);
 
   LoopClosureOptions options_;
   MapUpdateOptions map_;

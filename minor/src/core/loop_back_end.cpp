@@ -4,10 +4,15 @@
 #include <cmath>
 
 #include "minor/map_update.h"
+#include "minor/pose_graph.h"
 
 namespace minor {
 
 namespace {
+
+// A new closure worth an optimisation disagrees with the graph by more than
+// this many standard deviations.
+constexpr double kInformative = 2.0;
 
 void add(LoopStats* total, const LoopStats& s) {
   total->searches += s.searches;
@@ -20,6 +25,7 @@ void add(LoopStats* total, const LoopStats& s) {
   total->rejected_ambiguous += s.rejected_ambiguous;
   total->rejected_residual += s.rejected_residual;
   total->optimizations += s.optimizations;
+  total->submaps_built += s.submaps_built;
   total->corrections += s.corrections;
   if (s.optimizations > 0) {
     total->max_residual = s.max_residual;
@@ -97,6 +103,15 @@ LoopBackEnd::Outcome LoopBackEnd::run(const Job& job) {
   const bool any = std::any_of(out.closures.begin(), out.closures.end(),
                                [](const LoopClosure& c) { return c.enabled; });
   if ((found.empty() && !job.final) || !any)
+    return out;
+  // Closures the graph already agrees with would not move it: no optimisation.
+  const bool news = std::any_of(found.begin(), found.end(), [&](const LoopClosure& c) {
+    const Eigen::Vector3d e =
+        relativeError(job.nodes[static_cast<size_t>(c.from)].pose,
+                      job.nodes[static_cast<size_t>(c.to)].pose, c.measurement);
+    return std::sqrt(std::max(0.0, e.dot(c.information * e))) > kInformative;
+  });
+  if (!news && !job.final)
     return out;
   if (!closer_.optimize(job.nodes, &out.closures, &out.poses, &out.stats))
     return out;

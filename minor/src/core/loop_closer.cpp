@@ -5,6 +5,8 @@
 #include <limits>
 #include <queue>
 
+#include <Eigen/Eigenvalues>
+
 #include "minor/pose_graph.h"
 #include "minor/rng.h"
 #include "minor/scan_matcher.h"
@@ -24,6 +26,11 @@ constexpr double kEdge = 0.8;
 // Closures of one scan to several submaps must move it alike, within this.
 constexpr double kAgreeXy = 0.2;      // m
 constexpr double kAgreeTheta = 0.05;  // rad
+// Between two separate good poses the score falls below this share of the lesser.
+constexpr double kValley = 0.9;
+// A closure must pin its scan to this standard deviation or better, in every
+// direction of the plane.
+constexpr double kMinClosureInformation = 1.0 / (0.1 * 0.1);
 // Information bounds: a standard deviation of 3 mm at best, 3 m at worst.
 constexpr double kMinInformation = 1.0 / (3.0 * 3.0);
 constexpr double kMaxInformation = 1.0 / (0.003 * 0.003);
@@ -37,6 +44,16 @@ Eigen::Matrix3d toMatrix(const std::array<double, 9>& a) {
     for (int c = 0; c < 3; ++c)
       m(r, c) = a[r * 3 + c];
   return m;
+}
+
+// The score of one pose on the match grid.
+double scoreAt(const MatchGrid& grid, const std::vector<Point2D>& points, const Pose2D& pose) {
+  WindowSearch one;
+  one.centre = pose;
+  one.xy = 0.0;
+  one.theta = 0.0;
+  one.min_score = -1.0;
+  return searchWindow(grid, points, one).score;
 }
 
 }  // namespace
@@ -121,7 +138,8 @@ LoopCloser::Submap LoopCloser::buildSubmap(const std::vector<LoopNode>& nodes, i
   return sub;
 }
 
-const LoopCloser::Cached& LoopCloser::submap(const std::vector<LoopNode>& nodes, int s) {
+const LoopCloser::Cached& LoopCloser::submap(const std::vector<LoopNode>& nodes, int s,
+                                             LoopStats* stats) {
   const int first = s * options_.submap_size;
   const int last = std::min(static_cast<int>(nodes.size()), first + options_.submap_size) - 1;
   std::vector<Pose2D> rel;
@@ -142,6 +160,7 @@ const LoopCloser::Cached& LoopCloser::submap(const std::vector<LoopNode>& nodes,
     cache_.erase(it);  // an optimisation moved its nodes: built again below
     break;
   }
+  ++stats->submaps_built;
   Cached c{s, rel, buildSubmap(nodes, s), nullptr};
   c.match = std::make_unique<MatchGrid>(c.grids.field, kMatchLevels);
   cache_.push_front(std::move(c));
@@ -198,8 +217,16 @@ std::vector<LoopClosure> LoopCloser::search(const std::vector<LoopNode>& nodes, 
       relax(s.first, s.second / std::max(options_.growth_xy, 1e-6));
   }
 
-  // Candidate submaps: complete, far enough back along the path, near the scan.
+  // Candidate submaps: complete, far enough back along the path, near the scan
+  // (within what its laser reaches of one of their nodes).
   const LoopNode& node = nodes[static_cast<size_t>(j)];
+  const std::vector<Point2D> points =
+      scanPointsWithin(*node.scan, options_.max_range, kSearchSpacing);
+  if (points.size() < 10)
+    return found;
+  double reach = 0.0;
+  for (const Point2D& p : points)
+    reach = std::max(reach, std::hypot(p.x - node.scan->origin_x, p.y - node.scan->origin_y));
   struct Candidate {
     int submap;
     double distance, uncertain;  // m to the nearest node; m of path without a tie
@@ -219,7 +246,7 @@ std::vector<LoopClosure> LoopCloser::search(const std::vector<LoopNode>& nodes, 
     }
     const double window = std::clamp(options_.min_xy + options_.growth_xy * uncertain,
                                      options_.min_xy, options_.max_xy);
-    if (nearest <= window + 0.5 * options_.max_range)
+    if (nearest <= window + reach)
       candidates.push_back({s, nearest, uncertain});
   }
   std::sort(candidates.begin(), candidates.end(),
@@ -227,13 +254,9 @@ std::vector<LoopClosure> LoopCloser::search(const std::vector<LoopNode>& nodes, 
   if (static_cast<int>(candidates.size()) > options_.max_candidates)
     candidates.resize(static_cast<size_t>(options_.max_candidates));
 
-  const std::vector<Point2D> points =
-      scanPointsWithin(*node.scan, options_.max_range, kSearchSpacing);
-  if (points.size() < 10)
-    return found;
   for (const Candidate& c : candidates) {
     ++stats->candidates;
-    const Cached& sub = submap(nodes, c.submap);
+    const Cached& sub = submap(nodes, c.submap, stats);
     const int anchor = c.submap * size;
     WindowSearch w;
     w.centre = nodes[static_cast<size_t>(anchor)].pose.between(node.pose);
@@ -242,15 +265,25 @@ std::vector<LoopClosure> LoopCloser::search(const std::vector<LoopNode>& nodes, 
     w.theta = std::clamp(options_.min_theta + options_.growth_theta * c.uncertain,
                          options_.min_theta, options_.max_theta);
     w.min_score = options_.min_score;
-    const WindowMatch best = searchWindow(*sub.match, points, w);
+    // An optimum on the window's edge may be the slope of one outside it: the
+    // window is widened (the drift was more than the growth allowed for), up to
+    // its largest; an optimum still on the edge then is refused.
+    WindowMatch best = searchWindow(*sub.match, points, w);
+    auto onEdge = [&](const WindowMatch& m) {
+      return std::abs(m.pose.x - w.centre.x) > kEdge * w.xy ||
+             std::abs(m.pose.y - w.centre.y) > kEdge * w.xy ||
+             std::abs(normalizeAngle(m.pose.theta - w.centre.theta)) > kEdge * w.theta;
+    };
+    while (best.found && onEdge(best) && (w.xy < options_.max_xy || w.theta < options_.max_theta)) {
+      w.xy = std::min(options_.max_xy, 2.0 * w.xy);
+      w.theta = std::min(options_.max_theta, 2.0 * w.theta);
+      best = searchWindow(*sub.match, points, w);
+    }
     if (!best.found) {
       ++stats->rejected_score;
       continue;
     }
-    // An optimum on the window's edge may be the slope of one outside it.
-    if (std::abs(best.pose.x - w.centre.x) > kEdge * w.xy ||
-        std::abs(best.pose.y - w.centre.y) > kEdge * w.xy ||
-        std::abs(normalizeAngle(best.pose.theta - w.centre.theta)) > kEdge * w.theta) {
+    if (onEdge(best)) {
       ++stats->rejected_edge;
       continue;
     }
@@ -277,15 +310,23 @@ std::vector<LoopClosure> LoopCloser::search(const std::vector<LoopNode>& nodes, 
       ++stats->rejected_overlap;
       continue;
     }
-    // Another pose that fits nearly as well, away from this one: aliasing.
+    // Another pose that fits nearly as well, away from this one and with a
+    // valley between them: aliasing (two alike rooms, a corridor's repeated
+    // doors). A second pose on the same ridge is not another place: the match
+    // is only weak that way, as its information says (checked below).
     WindowSearch second = w;
     second.min_score = options_.ambiguity * best.score;
     second.exclude = best.pose;
     second.exclude_xy = std::max(kExcludeXy, 3.0 * resolution_);
     second.exclude_theta = kExcludeTheta;
-    if (searchWindow(*sub.match, points, second).found) {
-      ++stats->rejected_ambiguous;
-      continue;
+    const WindowMatch other = searchWindow(*sub.match, points, second);
+    if (other.found) {
+      const Pose2D mid(0.5 * (best.pose.x + other.pose.x), 0.5 * (best.pose.y + other.pose.y),
+                       best.pose.theta + 0.5 * normalizeAngle(other.pose.theta - best.pose.theta));
+      if (scoreAt(*sub.match, points, mid) < kValley * other.score) {
+        ++stats->rejected_ambiguous;
+        continue;
+      }
     }
     LoopClosure closure;
     closure.from = anchor;
@@ -297,6 +338,14 @@ std::vector<LoopClosure> LoopCloser::search(const std::vector<LoopNode>& nodes, 
     closure.information = boundedInformation(
         toMatrix(matchHessian(sub.grids.field, points, m.pose, fit_weight, nullptr)),
         kMinInformation, kMaxInformation);
+    // A scan that pins its pose in no direction at all (a featureless corridor,
+    // along it) ties nothing: refused rather than added as a near-empty edge.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> plane(
+        closure.information.topLeftCorner<2, 2>());
+    if (plane.eigenvalues()[0] < kMinClosureInformation) {
+      ++stats->rejected_ambiguous;
+      continue;
+    }
     found.push_back(closure);
   }
   // Closures of this scan to several submaps say where it is; one that moves it

@@ -236,16 +236,31 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
       "loop_rejected_score: %zu\nloop_rejected_edge: %zu\nloop_rejected_overlap: %zu\n"
       "loop_rejected_ambiguous: %zu\nloop_rejected_disagree: %zu\n"
       "loop_rejected_residual: %zu\nloop_optimizations: %zu\nloop_corrections: %zu\n"
-      "loop_max_residual: %.2f\nloop_closures_disagree: %s\n",
+      "loop_max_residual: %.2f\nloop_closures_disagree: %s\nloop_submaps_built: %zu\n",
       c.scans, updates, sc.rejected, sc.no_tf, sc.stale, sc.odom_jumps, sc.time_jumps,
       c.resamplings,
       static_cast<double>(c.mutations) /
           std::max<double>(1.0, static_cast<double>(sc.processed) * params_.slam.particles),
       params_.slam.particles, wall_time_, c.scans / wall, duration, duration / wall, peakRssMb(),
       loop.searches, loop.candidates, loop.accepted, loop.rejected_score, loop.rejected_edge,
-      loop.rejected_overlap, loop.rejected_ambiguous, loop.rejected_disagree, loop.rejected_residual, loop.optimizations, loop.corrections,
-      loop.max_residual, loop.disagree ? "true" : "false");
-  if (!writeFileAtomically(out_dir + "/summary.yaml", summary, error) ||
+      loop.rejected_overlap, loop.rejected_ambiguous, loop.rejected_disagree,
+      loop.rejected_residual, loop.optimizations, loop.corrections, loop.max_residual,
+      loop.disagree ? "true" : "false", loop.submaps_built);
+  // The closures, for whoever wants to see why the map is as it is.
+  const std::vector<StampedPose> history = pf.bestTrajectory();
+  std::string closures = "from_t,to_t,x,y,theta,score,overlap,enabled,residual\n";
+  for (const LoopClosure& lc : mapper.loopClosures()) {
+    if (lc.from >= static_cast<int>(history.size()) || lc.to >= static_cast<int>(history.size()))
+      continue;
+    char line[256];
+    std::snprintf(line, sizeof(line), "%.6f,%.6f,%.4f,%.4f,%.5f,%.3f,%.3f,%d,%.2f\n",
+                  history[static_cast<size_t>(lc.from)].stamp,
+                  history[static_cast<size_t>(lc.to)].stamp, lc.measurement.x, lc.measurement.y,
+                  lc.measurement.theta, lc.score, lc.overlap, lc.enabled ? 1 : 0, lc.residual);
+    closures += line;
+  }
+  if (!writeFileAtomically(out_dir + "/closures.csv", closures, error) ||
+      !writeFileAtomically(out_dir + "/summary.yaml", summary, error) ||
       !writeFileAtomically(out_dir + "/params.yaml", formatParams(params_), error))
     return false;
   *summary_text = std::string(summary) + message + "\n";

@@ -14,7 +14,9 @@ using namespace minor;
 
 namespace {
 
-double angleDeg(double a) { return std::abs(normalizeAngle(a)) * 180.0 / kPi; }
+double angleDeg(double a) {
+  return std::abs(normalizeAngle(a)) * 180.0 / kPi;
+}
 
 // A 9 m x 7 m furnished room (the gtests' house).
 SyntheticWorld furnishedRoom(double ox = 0.0) {
@@ -60,8 +62,8 @@ TEST(PoseGraph, ASquareLoopWithDriftingOdometryClosesToTheTruth) {
     PoseGraphEdge e;
     e.from = static_cast<int>(i - 1);
     e.to = static_cast<int>(i);
-    e.measurement =
-        Pose2D(step.x + rng.normal(0.0005), step.y + rng.normal(0.0005), step.theta + rng.normal(0.0001));
+    e.measurement = Pose2D(step.x + rng.normal(0.0005), step.y + rng.normal(0.0005),
+                           step.theta + rng.normal(0.0001));
     e.information = Eigen::Vector3d(1e6, 1e6, 4e6).asDiagonal();
     g.addEdge(e);
   }
@@ -110,10 +112,12 @@ TEST(PoseGraph, AWrongClosureShowsAsALargeResidual) {
   };
   const PoseGraph robust = build(PoseGraphEdge::Kind::kClosure);
   const PoseGraph plain = build(PoseGraphEdge::Kind::kSequential);
-  auto moved = [](const PoseGraph& g) { return std::hypot(g.poses()[10].x - 10.0, g.poses()[10].y); };
+  auto moved = [](const PoseGraph& g) {
+    return std::hypot(g.poses()[10].x - 10.0, g.poses()[10].y);
+  };
   EXPECT_GT(robust.residual(robust.edges().back()), 10.0);
-  EXPECT_LT(moved(robust), 0.75 * moved(plain)) << "robust " << moved(robust) << " m, plain "
-                                                 << moved(plain) << " m";
+  EXPECT_LT(moved(robust), 0.75 * moved(plain))
+      << "robust " << moved(robust) << " m, plain " << moved(plain) << " m";
 }
 
 // The search finds a scan 0.5 m and 10 degrees away from where it was expected,
@@ -206,6 +210,7 @@ TEST(LoopCloser, AFeaturelessCorridorIsAmbiguous) {
   LoopStats stats;
   const auto found = closer.search(nodes, static_cast<int>(nodes.size()) - 1, {}, &stats);
   EXPECT_TRUE(found.empty());
+
   EXPECT_GE(stats.rejected_ambiguous + stats.rejected_edge, 1u);
   EXPECT_GE(stats.candidates, 1u);
 }
@@ -289,14 +294,18 @@ TEST(LoopCloser, TwoIdenticalRoomsAreNeverClosedOntoEachOther) {
     for (const LoopClosure& c : m.loopClosures()) {
       if (!c.enabled)
         continue;
-      const bool a_in_b = history[static_cast<size_t>(c.from)].pose.x > 12.0;
-      const bool b_in_b = history[static_cast<size_t>(c.to)].pose.x > 12.0;
-      ++(a_in_b == b_in_b ? *within : *across);
+      // The map frame is the start pose (1.5, 1.5): room A is x < 6.5 in it,
+      // room B x > 14.5, the corridor between.
+      const double xa = history[static_cast<size_t>(c.from)].pose.x;
+      const double xb = history[static_cast<size_t>(c.to)].pose.x;
+      if ((xa < 6.5 && xb > 14.5) || (xb < 6.5 && xa > 14.5))
+        ++*across;
+      else
+        ++*within;
     }
   };
   size_t across = 0, within = 0;
   count(*driveTwoRooms(o), &across, &within);
   EXPECT_EQ(across, 0u);
   EXPECT_GE(within, 1u) << "no closure at all: the search itself is not working";
-
 }

@@ -287,6 +287,52 @@ TEST(ParticleFilter, ScansCorrectOdometryThatMisjudgesDistance) {
   }
 }
 
+// Odometry that counts distance but not direction (FR079's robot backs up while
+// its odometry goes on forward): with the reversal mixture the particles that
+// tried the step reversed win and the estimate follows the robot back; without
+// it, the motion prior holds it to the odometry.
+TEST(ParticleFilter, ReversalMixtureFollowsOdometryOfTheWrongSign) {
+  SyntheticWorld w;
+  for (double x = -1.0; x < 30.0; x += 3.0) {
+    w.addSegment({x, 1.0}, {x + 2.0, 1.0});
+    w.addSegment({x + 2.0, 1.0}, {x + 2.0, 1.3});
+    w.addSegment({x + 2.0, 1.3}, {x + 3.0, 1.3});
+    w.addSegment({x + 3.0, 1.3}, {x + 3.0, 1.0});
+    w.addSegment({x + 0.5, -1.0}, {x + 2.5, -1.0});
+    w.addSegment({x + 2.5, -1.0}, {x + 2.5, -1.3});
+    w.addSegment({x + 2.5, -1.3}, {x + 3.5, -1.3});
+    w.addSegment({x + 3.5, -1.3}, {x + 3.5, -1.0});
+  }
+  auto run = [&](double proposal) {
+    SlamOptions o;
+    o.particles = 10;
+    o.threads = 2;
+    o.seed = 5;
+    o.scan.match_point_spacing = 0.05;
+    o.odom_reversal_proposal = proposal;
+    o.odom_reversal_prior = 0.03;
+    ParticleFilter pf(o);
+    Rng rng(13);
+    Pose2D truth(0.0123, 0.0371, 0.0), odom, last;
+    const Pose2D start = truth;
+    for (int i = 0; i <= 120; ++i) {
+      addScan(&pf, w.scan(truth, 360, -kPi, kPi / 180, 0.1, 30.0, 0.01, &rng), 0.2 * i, odom);
+      last = truth;
+      // 16 m forward, 1.6 m back that odometry counts as forward, 6.4 m on.
+      const double v = i >= 80 && i < 88 ? -0.2 : 0.2;
+      truth = truth.compose(Pose2D(v, 0.0, 0.0));
+      odom = odom.compose(Pose2D(0.2, 0.0, 0.0));
+    }
+    const Pose2D e = pf.bestPose(), t = start.between(last);
+    return std::hypot(e.x - t.x, e.y - t.y);
+  };
+  const double with = run(0.2), without = run(0.0);
+  EXPECT_LT(with, 0.1);
+  // Over filter seeds 1..8: with 0.019..0.02 m, without 0.99..1.6 m.
+  EXPECT_GT(without, 0.5) << "with the mixture: "
+                          << with;  // the test's own check: the fault is real
+}
+
 // A scan between updates is placed by the best map where the odometry misplaced
 // it, and the filter is left exactly as it was.
 TEST(ParticleFilter, TrackPlacesSkippedScansWithoutChangingTheFilter) {
