@@ -56,7 +56,7 @@ void OfflineRunner::processScan(const sensor_msgs::LaserScan& scan) {
       std::cerr << "slam_offline: " << note << "\n";
       params_.base_frame = *parent;
     }
-    processor_ = std::make_unique<ScanProcessor>(params_, ScanProcessor::TimeJumps::kFromStamps);
+    processor_ = std::make_unique<ScanProcessor>(params_, ScanProcessor::Mode::kOffline);
   }
   ++counts_.scans;
   showProgress(false);

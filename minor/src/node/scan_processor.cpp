@@ -54,10 +54,10 @@ bool isAncestor(const tf2::BufferCore& tf, const std::string& ancestor, const st
   return false;
 }
 
-ScanProcessor::ScanProcessor(const NodeParams& params, TimeJumps time_jumps)
+ScanProcessor::ScanProcessor(const NodeParams& params, Mode mode)
     : params_(params),
-      time_jumps_(time_jumps),
-      mapper_(params.slam),
+      mode_(mode),
+      mapper_(params.slam, mode == Mode::kLive),
       using_odom_(params.slam.use_odom) {}
 
 void ScanProcessor::reset() {
@@ -137,11 +137,11 @@ ScanProcessor::Outcome ScanProcessor::process(const sensor_msgs::LaserScan& scan
   }
 
   const double back = last_stamp_ - stamp;
-  if (back > kJumpBack && time_jumps_ == TimeJumps::kFromClock && clock_jumped_) {
+  if (back > kJumpBack && mode_ == Mode::kLive && clock_jumped_) {
     clock_jumped_ = false;
     return startOver(scan, tf, back);
   }
-  if (back > kJumpBack && time_jumps_ == TimeJumps::kFromStamps) {
+  if (back > kJumpBack && mode_ == Mode::kOffline) {
     const bool follows = !held_.empty() && stamp > held_.back().header.stamp.toSec() &&
                          stamp - held_.back().header.stamp.toSec() <= kHeldMaxGap;
     if (!held_.empty() && !follows) {

@@ -39,13 +39,14 @@ class ScanProcessor {
     kOdomJump,     // odometry moved implausibly far: dropped, odometry re-anchored
   };
 
-  /// How the processor learns that time went back (a bag played again).
-  enum class TimeJumps {
-    kFromClock,   // only when told (noteClockJump): the live node watches ROS time
-    kFromStamps,  // several consecutive scans older than the last: a bag's stamps
-  };
+  /// Who drives the processor. Live (the node): time going back is learnt from
+  /// the ROS clock (noteClockJump), and loop closure never makes a scan wait.
+  /// Offline: several consecutive scans older than the last are a bag played
+  /// again, and each loop-closure result is awaited at the update it is due, so
+  /// that every run on the same data gives the same map.
+  enum class Mode { kLive, kOffline };
 
-  ScanProcessor(const NodeParams& params, TimeJumps time_jumps);
+  ScanProcessor(const NodeParams& params, Mode mode);
 
   Outcome process(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf);
 
@@ -81,7 +82,7 @@ class ScanProcessor {
                      const std::optional<Pose2D>& odom) const;
 
   NodeParams params_;
-  TimeJumps time_jumps_;
+  Mode mode_;
   Mapper mapper_;
   double last_stamp_ = -1.0;
   bool using_odom_ = false;

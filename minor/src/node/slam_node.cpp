@@ -58,7 +58,7 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
       renderer_(params.slam.resolution, renderOptions(params)),
       tf_buffer_(ros::Duration(30.0)),
       tf_listener_(tf_buffer_),
-      processor_(params, ScanProcessor::TimeJumps::kFromClock) {
+      processor_(params, ScanProcessor::Mode::kLive) {
   render_options_ = renderOptions(params_);
   with_odom_ = params_.slam.use_odom;
 

@@ -89,7 +89,7 @@ NodeParams testParams() {
 
 TEST(ScanProcessor, UpdatesAfterTravelAndGatesTheScansBetween) {
   Drive d;
-  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromStamps);
+  ScanProcessor proc(testParams(), ScanProcessor::Mode::kOffline);
   // 0.06 m per scan and a 0.2 m gate: every fourth scan updates.
   for (int i = 0; i < 13; ++i) {
     const auto outcome = proc.process(d.scanAt(kDt * i), d.tf);
@@ -110,7 +110,7 @@ TEST(ScanProcessor, UpdatesAfterTravelAndGatesTheScansBetween) {
 // through, with the cause named, and leave the mapper exactly as it was.
 TEST(ScanProcessor, MalformedScansAreRejectedBeforeTheGateAndChangeNothing) {
   Drive d;
-  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromStamps);
+  ScanProcessor proc(testParams(), ScanProcessor::Mode::kOffline);
   for (int i = 0; i <= 8; ++i)
     proc.process(d.scanAt(kDt * i), d.tf);
   const size_t updates = proc.filter().scanCount();
@@ -142,7 +142,7 @@ TEST(ScanProcessor, MalformedScansAreRejectedBeforeTheGateAndChangeNothing) {
 
 TEST(ScanProcessor, AScanInAnUnknownFrameHasNoTransform) {
   Drive d;
-  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromStamps);
+  ScanProcessor proc(testParams(), ScanProcessor::Mode::kOffline);
   sensor_msgs::LaserScan m = d.scanAt(0.0);
   m.header.frame_id = "nowhere";
   EXPECT_EQ(proc.process(m, d.tf), ScanProcessor::Outcome::kNoTransform);
@@ -152,7 +152,7 @@ TEST(ScanProcessor, AScanInAnUnknownFrameHasNoTransform) {
 
 TEST(ScanProcessor, WithoutAnOdomFrameItMapsOnScansAlone) {
   Drive d(false);
-  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromStamps);
+  ScanProcessor proc(testParams(), ScanProcessor::Mode::kOffline);
   for (int i = 0; i < 5; ++i)
     EXPECT_EQ(proc.process(d.scanAt(kDt * i), d.tf), ScanProcessor::Outcome::kProcessed)
         << proc.message();
@@ -166,8 +166,8 @@ TEST(ScanProcessor, AnUpsideDownLaserIsMirroredFromTf) {
   Drive up, down;
   down.tf.setTransform(stamped("base_footprint", "laser", 0.0, Pose2D(0.1, 0.0, 0.0), kPi), "test",
                        true);
-  ScanProcessor a(testParams(), ScanProcessor::TimeJumps::kFromStamps),
-      b(testParams(), ScanProcessor::TimeJumps::kFromStamps);
+  ScanProcessor a(testParams(), ScanProcessor::Mode::kOffline),
+      b(testParams(), ScanProcessor::Mode::kOffline);
   sensor_msgs::LaserScan m = up.scanAt(0.0);
   ASSERT_EQ(a.process(m, up.tf), ScanProcessor::Outcome::kProcessed);
   // The same ranges read in reverse order by a laser mounted upside down.
@@ -204,7 +204,7 @@ TEST(ScanProcessor, OdometryDeskewsASweep) {
   m.range_max = 10.0f;
   m.time_increment = 0.1f;  // the second beam 0.1 s after the first
   m.ranges = {2.0f, 2.0f};
-  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromStamps);
+  ScanProcessor proc(testParams(), ScanProcessor::Mode::kOffline);
   ASSERT_EQ(proc.process(m, tf), ScanProcessor::Outcome::kProcessed) << proc.message();
   const auto& h = proc.filter().bestScans().front().scan->hits;
   ASSERT_EQ(h.size(), 4u);
@@ -217,7 +217,7 @@ TEST(ScanProcessor, OdometryDeskewsASweep) {
 // clock jump back and wipe the map. It is dropped, whatever the clock policy.
 TEST(ScanProcessor, OneStaleScanDoesNotWipeTheMap) {
   for (auto policy :
-       {ScanProcessor::TimeJumps::kFromClock, ScanProcessor::TimeJumps::kFromStamps}) {
+       {ScanProcessor::Mode::kLive, ScanProcessor::Mode::kOffline}) {
     Drive d;
     ScanProcessor proc(testParams(), policy);
     for (int i = 0; i <= 40; ++i)
@@ -225,7 +225,7 @@ TEST(ScanProcessor, OneStaleScanDoesNotWipeTheMap) {
     const size_t updates = proc.filter().scanCount();
     ASSERT_GT(updates, 5u);
     sensor_msgs::LaserScan old = d.scanAt(kDt * 40 - 5.0);
-    EXPECT_EQ(proc.process(old, d.tf), policy == ScanProcessor::TimeJumps::kFromStamps
+    EXPECT_EQ(proc.process(old, d.tf), policy == ScanProcessor::Mode::kOffline
                                            ? ScanProcessor::Outcome::kHeld
                                            : ScanProcessor::Outcome::kStale);
     sensor_msgs::LaserScan zero = d.scanAt(kDt * 41);
@@ -244,7 +244,7 @@ TEST(ScanProcessor, OneStaleScanDoesNotWipeTheMap) {
 // (time jumps only from the clock) they are dropped as stale, never a reset.
 TEST(ScanProcessor, ScansReleasedOutOfOrderAfterATfGapDoNotReset) {
   Drive d;
-  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromClock);
+  ScanProcessor proc(testParams(), ScanProcessor::Mode::kLive);
   for (int i = 0; i <= 40; ++i)
     proc.process(d.scanAt(kDt * i), d.tf);
   proc.process(d.scanAt(kDt * 60), d.tf);  // the newest came out first
@@ -260,7 +260,7 @@ TEST(ScanProcessor, ScansReleasedOutOfOrderAfterATfGapDoNotReset) {
 // back, in order; the five are then the new run's first scans.
 TEST(ScanProcessor, ABagPlayedAgainStartsOverWithTheScansThatWentBack) {
   Drive d;
-  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromStamps);
+  ScanProcessor proc(testParams(), ScanProcessor::Mode::kOffline);
   for (int i = 0; i <= 40; ++i)
     proc.process(d.scanAt(kDt * i), d.tf);
   for (int i = 0; i < 4; ++i)
@@ -280,7 +280,7 @@ TEST(ScanProcessor, ABagPlayedAgainStartsOverWithTheScansThatWentBack) {
 // Live, the ROS clock going back (rosbag play -l) is the evidence.
 TEST(ScanProcessor, TheClockGoingBackStartsOver) {
   Drive d;
-  ScanProcessor proc(testParams(), ScanProcessor::TimeJumps::kFromClock);
+  ScanProcessor proc(testParams(), ScanProcessor::Mode::kLive);
   for (int i = 0; i <= 40; ++i)
     proc.process(d.scanAt(kDt * i), d.tf);
   ASSERT_GT(proc.filter().scanCount(), 5u);
