@@ -20,6 +20,7 @@ find_package(catkin REQUIRED COMPONENTS
   tf2
   tf2_msgs
   tf2_ros
+  visualization_msgs
 )
 find_package(Eigen3 REQUIRED)
 find_package(Threads REQUIRED)

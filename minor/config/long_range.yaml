@@ -4,8 +4,8 @@
 #   roslaunch minor slam_only.launch params:=$(rospack find minor)/config/long_range.yaml
 # Parameters not listed keep the LDS-01 defaults of config/slam.yaml.
 # With loop closure on, 8 particles updating every 0.1 m / 0.1 rad beat 12 every
-# 0.2 m on both logs (ACES median 0.0386 -> 0.0360 m) inside the speed bar of
-# 1/10 of GMapping's wall time on ACES (9 s on a 2-core machine; 7.5-8.2 s).
+# 0.2 m on both logs (ACES median 0.0386 -> 0.036 m) inside the speed bar of
+# 1/10 of GMapping's wall time on ACES (9 s on a 2-core machine; 7.8-8.0 s).
 # README, Accuracy, has the scores over eight seeds. Other choices that matter for such lasers, measured: on ACES a 0.1 m hole bent the
 # map (2.4 m); on FR079 (with the climb on the fit alone) 30 particles with
 # narrower holes and stronger blending gave 4.6 m and cutting hits at 25 m 7.4 m;
@@ -14,9 +14,3 @@ no_return_clear_range: 2.0  # m of free space a no-return beam clears
 minimum_travel_distance: 0.1
 minimum_travel_heading: 0.1
 particles: 8
-# FR079's odometry reverses its sign now and then (the robot backs up while the
-# odometry goes on forward): a fifth of the particles tries each step reversed,
-# weighed by a prior of 3 %. Measured over eight seeds: 1 % broke two FR079 seeds,
-# 5 % three ACES seeds.
-odom_reversal_proposal: 0.2
-odom_reversal_prior: 0.03

@@ -27,8 +27,6 @@ match_temperature: 7
 match_prior: true
 prior_min_xy: 0.1
 prior_min_theta: 0.1
-odom_reversal_proposal: 0
-odom_reversal_prior: 0
 odom_alpha1: 0.1
 odom_alpha2: 0.05
 odom_alpha3: 0.1

@@ -76,6 +76,9 @@ struct LoopClosure {
   double score = 0.0, overlap = 0.0;
   bool enabled = true;
   double residual = 0.0;  // after the last optimisation, standard deviations
+  /// Ties the scan across a corridor and in heading only: along it, the match
+  /// said nothing (its information there is the floor).
+  bool partial = false;
 };
 
 /// What the searches and optimisations did, for /diagnostics and the summary.
@@ -84,6 +87,7 @@ struct LoopStats {
   size_t rejected_score = 0, rejected_edge = 0, rejected_overlap = 0, rejected_ambiguous = 0;
   size_t rejected_disagree = 0;  // with another closure of the same scan
   size_t rejected_residual = 0;  // after optimisation
+  size_t partial = 0;            // accepted, tying only across a corridor and in heading
   size_t optimizations = 0, corrections = 0;
   size_t submaps_built = 0;      // built for a search (the rest came from the cache)
   double max_residual = 0.0;     // of the enabled closures after the last optimisation

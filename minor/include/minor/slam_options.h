@@ -46,11 +46,6 @@ struct SlamOptions {
   /// With odometry, the hill climbing maximises the posterior (fit plus the
   /// motion prior above) rather than the fit alone (the report's Algorithm 4).
   bool match_prior = true;
-  /// Odometry whose translation may come with the wrong sign: this share of the
-  /// particles samples the motion reversed (0: none), and each is weighed by
-  /// odom_reversal_prior, how often odometry is believed to be reversed, over it.
-  double odom_reversal_proposal = 0.0;
-  double odom_reversal_prior = 0.0;
   /// With odometry, motion noise is sampled from `motion`; without, every particle
   /// starts its search where it was.
   bool use_odom = true;

@@ -28,8 +28,10 @@ constexpr double kAgreeXy = 0.2;      // m
 constexpr double kAgreeTheta = 0.05;  // rad
 // Between two separate good poses the score falls below this share of the lesser.
 constexpr double kValley = 0.9;
-// A closure must pin its scan to this standard deviation or better, in every
-// direction of the plane.
+// A closure must pin its scan to this standard deviation or better in at least
+// one direction of the plane; a direction pinned less well (along a corridor)
+// is left free: the field's curvature along a ridge says little about where on
+// the ridge the scan is.
 constexpr double kMinClosureInformation = 1.0 / (0.1 * 0.1);
 // Information bounds: a standard deviation of 3 mm at best, 3 m at worst.
 constexpr double kMinInformation = 1.0 / (3.0 * 3.0);
@@ -189,7 +191,7 @@ std::vector<LoopClosure> LoopCloser::search(const std::vector<LoopNode>& nodes, 
   }
   std::vector<std::vector<std::pair<int, double>>> shortcuts(static_cast<size_t>(n));
   for (const LoopClosure& c : closures)
-    if (c.enabled && c.from < n && c.to < n) {
+    if (c.enabled && !c.partial && c.from < n && c.to < n) {
       shortcuts[static_cast<size_t>(c.from)].push_back({c.to, kClosureUncertainty});
       shortcuts[static_cast<size_t>(c.to)].push_back({c.from, kClosureUncertainty});
     }
@@ -338,13 +340,25 @@ std::vector<LoopClosure> LoopCloser::search(const std::vector<LoopNode>& nodes, 
     closure.information = boundedInformation(
         toMatrix(matchHessian(sub.grids.field, points, m.pose, fit_weight, nullptr)),
         kMinInformation, kMaxInformation);
-    // A scan that pins its pose in no direction at all (a featureless corridor,
-    // along it) ties nothing: refused rather than added as a near-empty edge.
+    // A scan that pins its pose in no direction at all ties nothing: refused.
+    // One pinned across but not along (a corridor) ties only across and in
+    // heading: the weak direction's information is dropped to the floor.
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> plane(
         closure.information.topLeftCorner<2, 2>());
-    if (plane.eigenvalues()[0] < kMinClosureInformation) {
+    if (plane.eigenvalues()[1] < kMinClosureInformation) {
       ++stats->rejected_ambiguous;
       continue;
+    }
+    if (plane.eigenvalues()[0] < kMinClosureInformation) {
+      Eigen::Matrix3d basis = Eigen::Matrix3d::Identity();  // columns: weak, strong, theta
+      basis.topLeftCorner<2, 2>() = plane.eigenvectors();
+      Eigen::Matrix3d rotated = basis.transpose() * closure.information * basis;
+      rotated.row(0).setZero();
+      rotated.col(0).setZero();
+      rotated(0, 0) = kMinInformation;
+      closure.information = basis * rotated * basis.transpose();
+      closure.partial = true;
+      ++stats->partial;
     }
     found.push_back(closure);
   }
@@ -355,15 +369,21 @@ std::vector<LoopClosure> LoopCloser::search(const std::vector<LoopNode>& nodes, 
     auto correction = [&](const LoopClosure& c) {
       return node.pose.between(nodes[static_cast<size_t>(c.from)].pose.compose(c.measurement));
     };
+    // Full closures first: a partial one's correction along its corridor is
+    // arbitrary, so it is compared in heading only.
     std::sort(found.begin(), found.end(), [&](const LoopClosure& a, const LoopClosure& b) {
+      if (a.partial != b.partial)
+        return !a.partial;
       const Pose2D ca = correction(a), cb = correction(b);
       return std::hypot(ca.x, ca.y) < std::hypot(cb.x, cb.y);
     });
-    const Pose2D ref = correction(found.front());
+    const LoopClosure& reference = found.front();
+    const Pose2D ref = correction(reference);
     std::vector<LoopClosure> agreeing;
     for (const LoopClosure& c : found) {
       const Pose2D d = ref.between(correction(c));
-      if (std::hypot(d.x, d.y) <= kAgreeXy && std::abs(d.theta) <= kAgreeTheta)
+      const bool xy_ok = c.partial || reference.partial || std::hypot(d.x, d.y) <= kAgreeXy;
+      if (xy_ok && std::abs(d.theta) <= kAgreeTheta)
         agreeing.push_back(c);
       else
         ++stats->rejected_disagree;

@@ -21,6 +21,32 @@ inline void blend(uint16_t* cell, int target, int alpha) {
   *cell = static_cast<uint16_t>(((256 - alpha) * static_cast<int>(*cell) + alpha * target) >> 8);
 }
 
+// The hole is dug across the surface a beam hits, not along the beam: a beam
+// that grazes a wall at angle a crosses the wall's cells over hole / sin(a) of
+// its length. Measured along the beam, a wall seen at a grazing angle came out
+// faint beside each hit, so walls were darkest where the robot had passed them
+// square on, behind it, and a scan fitted best pulled back towards where the
+// robot had been: every step was matched short (the along-track bias). Below
+// this sine (about 11.5 degrees) the beam is taken as grazing at that angle.
+constexpr double kMinIncidenceSine = 0.2;
+
+// The sine of the angle between hit i's beam and the surface through its
+// neighbours in the scan; 1 (head-on) where the neighbours are missing or too
+// far apart to be the same surface.
+double incidenceSine(const ScanPoints& scan, size_t i) {
+  if (i == 0 || i + 1 >= scan.hits.size())
+    return 1.0;
+  const Point2D& h = scan.hits[i];
+  const Point2D& a = scan.hits[i - 1];
+  const Point2D& b = scan.hits[i + 1];
+  const double bx = h.x - scan.origin.x, by = h.y - scan.origin.y;
+  const double tx = b.x - a.x, ty = b.y - a.y;
+  const double range = std::hypot(bx, by), span = std::hypot(tx, ty);
+  if (range <= 0.0 || span <= 1e-9 || span > 0.1 * range + 0.3)
+    return 1.0;
+  return std::max(std::abs(bx * ty - by * tx) / (range * span), kMinIncidenceSine);
+}
+
 }  // namespace
 
 void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOptions& options,
@@ -47,15 +73,20 @@ void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOption
     hi_x = std::max(hi_x, cx);
     hi_y = std::max(hi_y, cy);
   };
-  std::vector<Point2D> hits, clears;
+  struct Hit {
+    Point2D at;        // map frame
+    double half_hole;  // along the beam
+  };
+  std::vector<Hit> hits;
+  std::vector<Point2D> clears;
   hits.reserve(scan.hits.size());
   clears.reserve(scan.clear_ends.size());
-  for (const Point2D& b : scan.hits) {
-    const Point2D h = pose.transform(b);
+  for (size_t i = 0; i < scan.hits.size(); ++i) {
+    const Point2D h = pose.transform(scan.hits[i]);
     if (!insideMapArea(h))
       continue;
-    hits.push_back(h);
-    extend(h, half_hole);
+    hits.push_back({h, half_hole / incidenceSine(scan, i)});
+    extend(h, hits.back().half_hole);
   }
   for (const Point2D& b : scan.clear_ends) {
     const Point2D c = pose.transform(b);
@@ -75,12 +106,14 @@ void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOption
     });
   }
 
-  for (const Point2D& h : hits) {
+  for (const Hit& hit : hits) {
+    const Point2D& h = hit.at;
+    const double hole = hit.half_hole;
     const double dx = h.x - o.x, dy = h.y - o.y;
     const double dist = std::hypot(dx, dy);
     if (dist <= 0.0)
       continue;
-    const double k = (dist + half_hole) / dist;
+    const double k = (dist + hole) / dist;
     const int ex = grid->cellIndex(o.x + dx * k), ey = grid->cellIndex(o.y + dy * k);
     const double ux = dx / dist, uy = dy / dist, res = grid->resolution();
     // Measured from cell centres, so the profile does not depend on where in
@@ -89,20 +122,27 @@ void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOption
     traceLine(ox, oy, ex, ey, [&](int x, int y, int, int) {
       // Signed distance of this cell from the hit along the beam.
       const double s = (x * res) * ux + (y * res) * uy + base;
-      if (s < -half_hole) {
+      if (s < -hole) {
         blend(grid->mutableCell(x, y, &cursor), kCellFree, alpha);
-      } else if (s <= 0.0) {
-        const double f = (s + half_hole) / half_hole;  // 0 at the hole's edge, 1 at the hit
-        blend(grid->mutableCell(x, y, &cursor), static_cast<int>(kCellFree * (1.0 - f)), alpha);
+        return true;
+      }
+      int target;
+      if (s <= 0.0) {
+        target = static_cast<int>(kCellFree * (-s / hole));  // 0 at the hit
       } else {
         // Behind the hit the V rises as steeply as in front, so that range noise
         // blurs a wall symmetrically instead of pushing it away from the robot
         // (which inflates the map); but it rises no further than unknown, so
         // nothing behind an obstacle ever turns free.
-        const int target =
-            std::min(static_cast<int>(kCellFree * (s / half_hole)), static_cast<int>(kCellUnknown));
-        blend(grid->mutableCell(x, y, &cursor), target, alpha);
+        target = std::min(static_cast<int>(kCellFree * (s / hole)), static_cast<int>(kCellUnknown));
       }
+      // A cell first seen in a hole takes its value at once; later sights blend.
+      // Blended up from unknown, a wall just seen was fainter than one seen for
+      // long, and a scan fitted better pulled back onto the older part: a pull
+      // towards the past, i.e. steps matched short. Free space keeps blending, so
+      // that one noisy beam does not clear as much as many.
+      const bool first = !grid->observed(x, y);
+      blend(grid->mutableCell(x, y, &cursor), target, first ? 256 : alpha);
       return true;
     });
   }

@@ -106,22 +106,8 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
     const Particle& p = particles_[i];
     Rng rng(mixSeed(scan_seed + static_cast<uint64_t>(i)));
     Pose2D start = p.pose;
-    // Odometry that counts distance but not always its direction (a single-
-    // channel encoder; FR079's robot reverses while its odometry goes on forward):
-    // a share of the particles tries the motion reversed, each weighed by how
-    // likely that is over how often it is tried.
-    std::optional<Pose2D> mine = delta;
-    double proposal_cost = 0.0;
-    const double q = options_.odom_reversal_proposal;
-    if (delta && q > 0.0) {
-      const bool reversed = rng.uniform() < q;
-      if (reversed)
-        mine = Pose2D(-delta->x, -delta->y, delta->theta);
-      const double pi = std::max(options_.odom_reversal_prior, 1e-9);
-      proposal_cost = reversed ? -std::log(pi / q) : -std::log((1.0 - pi) / (1.0 - q));
-    }
     if (delta) {
-      start = sampleMotion(p.pose, *mine, options_.motion, &rng);
+      start = sampleMotion(p.pose, *delta, options_.motion, &rng);
     } else if (predict) {
       // At most a robot's worth of motion per scan, so that one bad match cannot
       // snowball through the prediction.
@@ -140,7 +126,7 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
     // better fit.
     std::optional<MatchPrior> prior;
     if (delta) {
-      prior = motionPrior(p.pose.compose(*mine), *mine);
+      prior = motionPrior(p.pose.compose(*delta), *delta);
       prior->fit_weight = static_cast<double>(points.match.size()) / options_.match_temperature;
     }
     const MatchResult m = matchScan(p.map, points.match, start, options_.matcher, &rng,
@@ -150,7 +136,7 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
     if (m.fit.valid())
       lw -= m.fit.points * m.fit.normalized() / options_.weight_temperature;
     if (prior)
-      lw -= prior->cost(m.pose) + proposal_cost;
+      lw -= prior->cost(m.pose);
     matches[i] = m;
     log_weights[i] = lw;
     priors[i] = prior;

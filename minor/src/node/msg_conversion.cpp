@@ -75,4 +75,68 @@ void toOccupancyGrid(const DenseMap& map, nav_msgs::OccupancyGrid* msg, bool wit
     msg->data.assign(map.occupancy.begin(), map.occupancy.end());
 }
 
+namespace {
+
+visualization_msgs::Marker graphMarker(const std::string& ns, int type, const std::string& frame,
+                                       const ros::Time& stamp, double width, float r, float g,
+                                       float b) {
+  visualization_msgs::Marker m;
+  m.header.frame_id = frame;
+  m.header.stamp = stamp;
+  m.ns = ns;
+  m.id = 0;
+  m.type = type;
+  m.action = visualization_msgs::Marker::ADD;
+  m.pose.orientation.w = 1.0;
+  m.scale.x = width;
+  m.scale.y = width;
+  m.color.r = r;
+  m.color.g = g;
+  m.color.b = b;
+  m.color.a = 1.0f;
+  return m;
+}
+
+geometry_msgs::Point point(const Pose2D& p) {
+  geometry_msgs::Point q;
+  q.x = p.x;
+  q.y = p.y;
+  return q;
+}
+
+}  // namespace
+
+void toGraphMarkers(const std::vector<Pose2D>& nodes, const std::vector<LoopClosure>& closures,
+                    const std::string& frame, const ros::Time& stamp,
+                    visualization_msgs::MarkerArray* msg) {
+  using visualization_msgs::Marker;
+  msg->markers.clear();
+  Marker points = graphMarker("nodes", Marker::POINTS, frame, stamp, 0.06, 0.2f, 0.4f, 1.0f);
+  Marker strip = graphMarker("edges", Marker::LINE_STRIP, frame, stamp, 0.02, 0.3f, 0.5f, 0.9f);
+  Marker closed = graphMarker("closures", Marker::LINE_LIST, frame, stamp, 0.04, 0.1f, 0.9f, 0.2f);
+  Marker refused =
+      graphMarker("closures_disabled", Marker::LINE_LIST, frame, stamp, 0.03, 1.0f, 0.2f, 0.1f);
+  points.points.reserve(nodes.size());
+  for (const Pose2D& p : nodes)
+    points.points.push_back(point(p));
+  strip.points = points.points;
+  for (const LoopClosure& c : closures) {
+    if (c.from < 0 || c.to < 0 || static_cast<size_t>(c.from) >= nodes.size() ||
+        static_cast<size_t>(c.to) >= nodes.size())
+      continue;
+    Marker& m = c.enabled ? closed : refused;
+    m.points.push_back(point(nodes[static_cast<size_t>(c.from)]));
+    m.points.push_back(point(nodes[static_cast<size_t>(c.to)]));
+  }
+  // An empty marker is sent as DELETE, so that rviz drops what it showed before
+  // (after ~reset, or when no closure is disabled any more).
+  for (Marker* m : {&points, &strip, &closed, &refused}) {
+    if (m->points.size() < (m->type == Marker::LINE_STRIP ? 2u : 1u)) {
+      m->action = Marker::DELETE;
+      m->points.clear();
+    }
+    msg->markers.push_back(*m);
+  }
+}
+
 }  // namespace minor

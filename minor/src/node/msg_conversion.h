@@ -5,8 +5,10 @@
 #include <geometry_msgs/Transform.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <sensor_msgs/LaserScan.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include "minor/laser_scan.h"
+#include "minor/loop_closer.h"
 #include "minor/map_export.h"
 #include "minor/pose2d.h"
 
@@ -28,5 +30,13 @@ geometry_msgs::Pose toPose(const Pose2D& p);
 /// Fills info and (unless `with_cells` is false) data of an OccupancyGrid; the
 /// header is left to the caller.
 void toOccupancyGrid(const DenseMap& map, nav_msgs::OccupancyGrid* msg, bool with_cells = true);
+
+/// The pose graph for rviz: its nodes (points), the sequential edges (a line
+/// strip through them) and the loop closures (lines from the submap's anchor to
+/// the scan's node; green when enabled, red when the optimisation disabled them).
+/// Closures naming a node outside `nodes` are left out. The header is set here.
+void toGraphMarkers(const std::vector<Pose2D>& nodes, const std::vector<LoopClosure>& closures,
+                    const std::string& frame, const ros::Time& stamp,
+                    visualization_msgs::MarkerArray* msg);
 
 }  // namespace minor

@@ -88,6 +88,8 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
   map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   metadata_pub_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
   trajectory_pub_ = nh_.advertise<nav_msgs::Path>("trajectory", 1, true);
+  if (params_.slam.loop.enabled)
+    graph_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("loop_graph", 1, true);
   map_timer_ = render_nh.createTimer(ros::Duration(params_.map_update_interval),
                                      &SlamNode::onMapTimer, this);
   dynamic_map_srv_ = render_nh.advertiseService("dynamic_map", &SlamNode::dynamicMap, this);
@@ -108,6 +110,8 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
   wall_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &SlamNode::onWallTick, this);
   diagnostics_.setHardwareID("none");
   diagnostics_.add("PF-TinySLAM", this, &SlamNode::diagnose);
+  if (params_.slam.loop.enabled)
+    diagnostics_.add("PF-TinySLAM loop closure", this, &SlamNode::diagnoseLoops);
   start_wall_ = rate_window_start_ = ros::WallTime::now();
 
   worker_ = std::thread([this] { processLoop(); });
@@ -292,6 +296,7 @@ void SlamNode::handleScan(const sensor_msgs::LaserScan& scan) {
       ++proc_count_;
       proc_time_sum_ += dt;
       proc_time_max_ = std::max(proc_time_max_, dt);
+      proc_times_.add(dt);
       map_changed_ = true;
       publishCloud(scan.header.stamp);
       break;
@@ -355,6 +360,22 @@ void SlamNode::syncRender() {
   }
   // Outside the lock: the scans are shared, immutable, and kept alive here.
   renderer_.sync(scans);
+  graph_nodes_.resize(scans.size());
+  for (size_t i = 0; i < scans.size(); ++i)
+    graph_nodes_[i] = scans[i].pose;
+}
+
+void SlamNode::publishGraph() {
+  if (!params_.slam.loop.enabled)
+    return;
+  std::vector<LoopClosure> closures;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    closures = processor_.mapper().loopClosures();
+  }
+  visualization_msgs::MarkerArray markers;
+  toGraphMarkers(graph_nodes_, closures, params_.map_frame, ros::Time::now(), &markers);
+  graph_pub_.publish(markers);
 }
 
 void SlamNode::mapHeader(nav_msgs::OccupancyGrid* map) const {
@@ -407,6 +428,7 @@ void SlamNode::onMapTimer(const ros::TimerEvent&) {
   map_update_times_.add((ros::WallTime::now() - start).toSec());
   // Latched, and sent whether or not anyone listens now: late subscribers get it.
   publishTrajectory();
+  publishGraph();
 }
 
 bool SlamNode::saveMap(std::string* message) {
@@ -611,6 +633,8 @@ void SlamNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("time jumps (map reset)", c.time_jumps);
   stat.add("processing time mean (s)", proc_count_ ? proc_time_sum_ / proc_count_ : 0.0);
   stat.add("processing time max (s)", proc_time_max_);
+  stat.add("processing time p50 (s)", proc_times_.quantile(0.5));
+  stat.add("processing time p99 (s)", proc_times_.quantile(0.99));
   stat.add("stamp to tf latency p50 (s)", latency_.quantile(0.5));
   stat.add("stamp to tf latency p90 (s)", latency_.quantile(0.9));
   stat.add("stamp to tf latency p99 (s)", latency_.quantile(0.99));
@@ -626,6 +650,44 @@ void SlamNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   }
   stat.add("map tiles (all particles)", tiles);
   stat.add("map memory upper bound (MB)", tiles * sizeof(Tile) / 1e6);
+}
+
+// Whether the map can be trusted: closures that disagree with the rest of the
+// graph (disabled after optimisation) mean two places were taken for one, or
+// the odometry failed; a user should look before relying on the map.
+void SlamNode::diagnoseLoops(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  LoopStats ls;
+  size_t late;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    ls = processor_.mapper().loopStats();
+    late = processor_.mapper().loopLate();
+  }
+  if (ls.disagree)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                 "loop closures disagree with the graph: the map may be wrong");
+  else if (ls.accepted == 0)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "no loop closed yet");
+  else
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "loops closed, graph consistent");
+  const size_t rejected = ls.rejected_score + ls.rejected_edge + ls.rejected_overlap +
+                          ls.rejected_ambiguous + ls.rejected_disagree + ls.rejected_residual;
+  stat.add("searches", ls.searches);
+  stat.add("candidates", ls.candidates);
+  stat.add("closures accepted", ls.accepted);
+  stat.add("closures rejected", rejected);
+  stat.add("rejected: score", ls.rejected_score);
+  stat.add("rejected: on the window edge", ls.rejected_edge);
+  stat.add("rejected: overlap", ls.rejected_overlap);
+  stat.add("rejected: ambiguous", ls.rejected_ambiguous);
+  stat.add("rejected: disagree with the scan's other closures", ls.rejected_disagree);
+  stat.add("rejected: residual after optimisation", ls.rejected_residual);
+  stat.add("largest residual after optimisation (sigma)", ls.max_residual);
+  stat.add("optimisations", ls.optimizations);
+  stat.add("filter corrections", ls.corrections);
+  stat.add("last correction of the newest pose (m)", ls.last_correction);
+  stat.add("results later than loop_apply_delay", late);
+  stat.add("submaps built", ls.submaps_built);
 }
 
 }  // namespace minor

@@ -59,6 +59,7 @@ class SlamNode {
   void onMapTimer(const ros::TimerEvent&);
   /// Brings the render up to date with the best history (render thread only).
   void syncRender();
+  void publishGraph();
   void mapHeader(nav_msgs::OccupancyGrid* map) const;
   void publishTrajectory();
   bool dynamicMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Response& res);
@@ -73,6 +74,7 @@ class SlamNode {
   bool resetService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
   bool pauseService(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void diagnoseLoops(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void publishCloud(const ros::Time& stamp);
 
   ros::NodeHandle nh_, pnh_;
@@ -80,7 +82,8 @@ class SlamNode {
 
   // The render thread's own: the map drawn so far, updated where it changed.
   MapRenderer renderer_;
-  std::mutex render_stats_mutex_;  // map_update_times_, read by diagnostics
+  std::vector<Pose2D> graph_nodes_;  // the poses of the last sync, for the graph markers
+  std::mutex render_stats_mutex_;    // map_update_times_, read by diagnostics
   LatencyWindow map_update_times_{200};
 
   // Each queue has its own spinner thread (the main one is ros::spin's).
@@ -93,7 +96,7 @@ class SlamNode {
   ros::Subscriber scan_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> scan_filter_;
 
-  ros::Publisher map_pub_, metadata_pub_, particles_pub_, pose_pub_, trajectory_pub_;
+  ros::Publisher map_pub_, metadata_pub_, particles_pub_, pose_pub_, trajectory_pub_, graph_pub_;
   ros::ServiceServer dynamic_map_srv_, save_srv_, save_trajectory_srv_, reset_srv_, pause_srv_;
   ros::Timer tf_timer_, map_timer_, odom_check_timer_;
   ros::WallTimer wall_timer_;
@@ -106,6 +109,7 @@ class SlamNode {
   bool map_changed_ = false;
   RenderOptions render_options_;
   LatencyWindow latency_;
+  LatencyWindow proc_times_{1000};
   double proc_time_sum_ = 0.0, proc_time_max_ = 0.0;
   size_t proc_count_ = 0;
 

@@ -101,10 +101,6 @@ void visitParams(NodeParams& p, F&& f) {
   f("prior_min_xy", s.prior_min_xy, "m", positive(100.0),
     "motion prior: a match this far from the odometry prediction costs 1/2 (at least)");
   f("prior_min_theta", s.prior_min_theta, "rad", positive(kPi), "the same for the heading");
-  f("odom_reversal_proposal", s.odom_reversal_proposal, "", closed(0.0, 0.5),
-    "share of particles that try each odometry step reversed (odometry with unsure sign)");
-  f("odom_reversal_prior", s.odom_reversal_prior, "", closed(0.0, 0.5),
-    "how often odometry is believed reversed: weighs those particles (with the proposal)");
   f("odom_alpha1", s.motion.rot_from_rot, "(rad/rad)^2", closed(0.0, 10.0),
     "rotation noise from rotation (variance factor)");
   f("odom_alpha2", s.motion.rot_from_trans, "rad^2/m^2", closed(0.0, 10.0),

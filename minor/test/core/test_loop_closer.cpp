@@ -182,7 +182,9 @@ TEST(LoopCloser, FindsAHalfMetreTenDegreeOffset) {
 
 // A long corridor without features: every shift along it fits as well, and the
 // closure is refused as ambiguous, not accepted at a guess.
-TEST(LoopCloser, AFeaturelessCorridorIsAmbiguous) {
+// Back in a corridor without features: where along it the scan is, the match
+// cannot say; across it and in heading it can. A closure may tie only those.
+TEST(LoopCloser, AFeaturelessCorridorTiesOnlyAcrossIt) {
   SyntheticWorld w;
   w.addSegment({-30.0, -1.0}, {30.0, -1.0});
   w.addSegment({-30.0, 1.0}, {30.0, 1.0});
@@ -209,10 +211,19 @@ TEST(LoopCloser, AFeaturelessCorridorIsAmbiguous) {
   LoopCloser closer(o, MapUpdateOptions(), 0.05);
   LoopStats stats;
   const auto found = closer.search(nodes, static_cast<int>(nodes.size()) - 1, {}, &stats);
-  EXPECT_TRUE(found.empty());
-
-  EXPECT_GE(stats.rejected_ambiguous + stats.rejected_edge, 1u);
   EXPECT_GE(stats.candidates, 1u);
+  for (const LoopClosure& c : found) {
+    EXPECT_TRUE(c.partial);
+    // The anchor is node 0 at (-3, 0): the scan is 3.5 m along, on the axis.
+    EXPECT_NEAR(c.measurement.y, 0.0, 0.03);
+    EXPECT_NEAR(c.measurement.theta, 0.0, 0.01);
+    // Along the corridor: the information's floor, a standard deviation of
+    // metres; across it and in heading, centimetres and about a degree.
+    EXPECT_LT(c.information(0, 0), 1.0);
+    EXPECT_GT(c.information(1, 1), 1.0 / (0.05 * 0.05));
+    EXPECT_GT(c.information(2, 2), 1.0 / (0.02 * 0.02));
+  }
+  EXPECT_EQ(stats.partial, found.size());
 }
 
 namespace {

@@ -287,50 +287,40 @@ TEST(ParticleFilter, ScansCorrectOdometryThatMisjudgesDistance) {
   }
 }
 
-// Odometry that counts distance but not direction (FR079's robot backs up while
-// its odometry goes on forward): with the reversal mixture the particles that
-// tried the step reversed win and the estimate follows the robot back; without
-// it, the motion prior holds it to the odometry.
-TEST(ParticleFilter, ReversalMixtureFollowsOdometryOfTheWrongSign) {
+// The along-track bias: in a corridor whose walls say nothing about progress
+// along it, the scan matcher once matched every step about 3 % short (walls just
+// come into view, or seen at a grazing angle, were fainter than walls passed, and
+// a scan fitted better pulled back onto those). Perfect odometry, so that only the
+// matching can shorten the path. What remains (under 2 % here, with 0.24 m
+// between updates; the Radish logs' steps are within 0.6 %) is the frontier:
+// the newest scan's points beyond the mapped wall.
+TEST(ParticleFilter, StepsAlongACorridorAreNotMatchedShort) {
   SyntheticWorld w;
-  for (double x = -1.0; x < 30.0; x += 3.0) {
-    w.addSegment({x, 1.0}, {x + 2.0, 1.0});
-    w.addSegment({x + 2.0, 1.0}, {x + 2.0, 1.3});
-    w.addSegment({x + 2.0, 1.3}, {x + 3.0, 1.3});
-    w.addSegment({x + 3.0, 1.3}, {x + 3.0, 1.0});
-    w.addSegment({x + 0.5, -1.0}, {x + 2.5, -1.0});
-    w.addSegment({x + 2.5, -1.0}, {x + 2.5, -1.3});
-    w.addSegment({x + 2.5, -1.3}, {x + 3.5, -1.3});
-    w.addSegment({x + 3.5, -1.3}, {x + 3.5, -1.0});
+  w.addSegment({-5.0, -0.75}, {40.0, -0.75});
+  w.addSegment({-5.0, 0.75}, {40.0, 0.75});
+  w.addSegment({-5.0, -0.75}, {-5.0, 0.75});
+  Rng place(3);
+  for (double x = -3.0; x < 40.0; x += 2.5 + 2.0 * place.uniform())
+    w.addBox(x, place.uniform() < 0.5 ? 0.62 : -0.62, 0.1 + 0.1 * place.uniform(), 0.1);
+  SlamOptions o;
+  o.particles = 1;
+  o.threads = 1;
+  o.scan.match_point_spacing = 0.05;
+  o.scan.no_return_clear_range = 2.0;
+  ParticleFilter pf(o);
+  Rng rng(1);
+  const double step = 0.24;
+  const int steps = 125;  // 30 m
+  Pose2D truth, odom;
+  for (int i = 0; i <= steps; ++i) {
+    addScan(&pf, w.scan(truth, 360, -kPi, kPi / 180, 0.12, 3.5, 0.01, &rng), 0.2 * i, odom);
+    truth = truth.compose(Pose2D(step, 0.0, 0.0));
+    odom = truth;
   }
-  auto run = [&](double proposal) {
-    SlamOptions o;
-    o.particles = 10;
-    o.threads = 2;
-    o.seed = 5;
-    o.scan.match_point_spacing = 0.05;
-    o.odom_reversal_proposal = proposal;
-    o.odom_reversal_prior = 0.03;
-    ParticleFilter pf(o);
-    Rng rng(13);
-    Pose2D truth(0.0123, 0.0371, 0.0), odom, last;
-    const Pose2D start = truth;
-    for (int i = 0; i <= 120; ++i) {
-      addScan(&pf, w.scan(truth, 360, -kPi, kPi / 180, 0.1, 30.0, 0.01, &rng), 0.2 * i, odom);
-      last = truth;
-      // 16 m forward, 1.6 m back that odometry counts as forward, 6.4 m on.
-      const double v = i >= 80 && i < 88 ? -0.2 : 0.2;
-      truth = truth.compose(Pose2D(v, 0.0, 0.0));
-      odom = odom.compose(Pose2D(0.2, 0.0, 0.0));
-    }
-    const Pose2D e = pf.bestPose(), t = start.between(last);
-    return std::hypot(e.x - t.x, e.y - t.y);
-  };
-  const double with = run(0.2), without = run(0.0);
-  EXPECT_LT(with, 0.1);
-  // Over filter seeds 1..8: with 0.019..0.02 m, without 0.99..1.6 m.
-  EXPECT_GT(without, 0.5) << "with the mixture: "
-                          << with;  // the test's own check: the fault is real
+  const double travelled = pf.bestPose().x, expected = step * steps;
+  // Measured: 0.962 before (the along-track bias), 0.982 after.
+  EXPECT_GT(travelled / expected, 0.975) << travelled << " m of " << expected;
+  EXPECT_LT(travelled / expected, 1.01) << travelled << " m of " << expected;
 }
 
 // A scan between updates is placed by the best map where the odometry misplaced
