@@ -12,7 +12,7 @@ DEBIAN_PKGS=(
   python3-rostest python3-rostopic python3-rosnode python3-rosbag python3-roslz4
   libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-std-srvs
-  python3-rosgraph-msgs python3-diagnostic-msgs
+  python3-rosgraph-msgs python3-diagnostic-msgs python3-visualization-msgs
   libtf2-ros-dev python3-tf2-ros librosbag-dev libdiagnostic-updater-dev libstd-srvs-dev
   libeigen3-dev libyaml-cpp-dev libceres-dev libgtest-dev rviz catkin-lint clang-format cppcheck
   python3-numpy python3-yaml python3-pytest python3-matplotlib xvfb imagemagick

@@ -4,7 +4,9 @@
 Params: ~out_dir (where demo.launch writes), ~max_ate (m, SE(2)-aligned ATE RMSE),
 ~min_f1 (occupied-cell F1 against the world's ground truth), ~timeout (wall s),
 ~replay_bag (optional: a bag recorded by the run; slam_offline replays it and its
-map must agree with the live one, F1 >= ~min_replay_f1).
+map must agree with the live one, F1 >= ~min_replay_f1), ~graph_topic (optional:
+the loop-closure graph's MarkerArray must arrive there, with the run's nodes and at
+least ~min_closures closure edges).
 """
 import json
 import os
@@ -15,6 +17,7 @@ import unittest
 
 import rospy
 import rostest
+from visualization_msgs.msg import Marker, MarkerArray
 
 from minor import map_io
 from minor.binaries import find_slam_offline
@@ -28,6 +31,29 @@ class EndToEnd(unittest.TestCase):
         self.out_dir = rospy.get_param("~out_dir")
         self.timeout = float(rospy.get_param("~timeout", 240.0))
         self.started = time.time()
+        self.graph = None
+        topic = rospy.get_param("~graph_topic", "")
+        if topic:
+            self.graph_sub = rospy.Subscriber(topic, MarkerArray, self.on_graph, queue_size=1)
+
+    def on_graph(self, msg):
+        self.graph = msg
+
+    def check_graph(self):
+        """The last graph received: its nodes, and the closure edges it draws."""
+        deadline = time.time() + 10
+        while self.graph is None and time.time() < deadline:
+            time.sleep(0.2)
+        self.assertIsNotNone(self.graph, "no loop-closure graph markers received")
+        by_ns = {m.ns: m for m in self.graph.markers}
+        self.assertIn("nodes", by_ns)
+        self.assertEqual(by_ns["nodes"].action, Marker.ADD)
+        self.assertGreater(len(by_ns["nodes"].points), 30, "the graph has too few nodes")
+        closures = by_ns.get("closures")
+        edges = len(closures.points) // 2 if closures and closures.action == Marker.ADD else 0
+        rospy.loginfo("loop graph: %d nodes, %d closure edges", len(by_ns["nodes"].points), edges)
+        self.assertGreaterEqual(edges, int(rospy.get_param("~min_closures", 0)),
+                                "too few loop closures in the graph")
 
     def wait_for_scores(self):
         path = os.path.join(self.out_dir, "scores.json")
@@ -50,6 +76,8 @@ class EndToEnd(unittest.TestCase):
         self.assertGreater(scores["association"]["n_matched"], 30, "too few poses scored")
         self.assertLessEqual(ate, float(rospy.get_param("~max_ate", 0.05)))
         self.assertGreaterEqual(f1, float(rospy.get_param("~min_f1", 0.90)))
+        if rospy.get_param("~graph_topic", ""):
+            self.check_graph()
         bag = rospy.get_param("~replay_bag", "")
         if bag:
             deadline = time.time() + 30

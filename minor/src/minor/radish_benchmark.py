@@ -68,7 +68,7 @@ def run_log(offline, bag, relations, out_dir, params=None, overrides=()):
 
 
 def format_row(name, r):
-    return ("| %s | %d | %.3f ± %.3f | %.2f ± %.2f | %d | %.1f | %.0f× | %.0f |"
+    return ("| %s | %d | %.4f ± %.4f | %.2f ± %.2f | %d | %.1f | %.0f× | %.0f |"
             % (name, r["particles"], r["trans_mean"], r["trans_std"], r["rot_mean"],
                r["rot_std"], r["used"], r["wall"], r["rtf"], r["rss"]))
 
