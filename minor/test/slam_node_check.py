@@ -18,12 +18,14 @@ import numpy as np
 import rospy
 import rostest
 import tf2_ros
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped
 from nav_msgs.msg import MapMetaData, OccupancyGrid
 from nav_msgs.srv import GetMap
 from sensor_msgs.msg import LaserScan
 from std_srvs.srv import SetBool, Trigger
 from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import MarkerArray
 
 from minor.map_io import load_map
 
@@ -80,6 +82,8 @@ class SlamNodeCheck(unittest.TestCase):
         cls.metadata = Recorder("map_metadata", MapMetaData)
         cls.particles = Recorder("particles", PoseArray)
         cls.scans = Recorder("scan", LaserScan)
+        cls.diagnostics = Recorder("/diagnostics", DiagnosticArray)
+        cls.graph = Recorder("loop_graph", MarkerArray)
         cls.map_to_odom_lead = []  # stamp - now at reception, s
         cls.tf_sub = rospy.Subscriber("/tf", TFMessage, cls._tf_cb, queue_size=100)
         for name in ("dynamic_map", NODE + "/save_map", NODE + "/reset", NODE + "/pause"):
@@ -273,6 +277,29 @@ class SlamNodeCheck(unittest.TestCase):
         later = self.map.wait_count(self.map.snapshot()[0], timeout=15.0)
         self.assertIsNotNone(later, "mapping stopped after ~reset")
         self.assertGreaterEqual(known_cells(later), after)
+
+
+    def test_6_loop_closure_reports(self):
+        """The graph goes out for rviz, and /diagnostics says what loop closure did."""
+        graph = self.graph.wait_count(0, predicate=lambda m: any(
+            k.ns == "nodes" and len(k.points) > 0 for k in m.markers))
+        self.assertIsNotNone(graph, "no loop_graph markers with nodes")
+        self.assertEqual(sorted(m.ns for m in graph.markers),
+                         ["closures", "closures_disabled", "edges", "nodes"])
+        for m in graph.markers:
+            self.assertEqual(m.header.frame_id, "map")
+
+        def loop_status(msg):
+            return [s for s in msg.status if s.name.endswith("PF-TinySLAM loop closure")]
+
+        msg = self.diagnostics.wait_count(0, predicate=lambda m: bool(loop_status(m)))
+        self.assertIsNotNone(msg, "no loop-closure status on /diagnostics")
+        values = {kv.key: kv.value for kv in loop_status(msg)[0].values}
+        for key in ("searches", "closures accepted", "closures rejected",
+                    "largest residual after optimisation (sigma)",
+                    "results later than loop_apply_delay"):
+            self.assertIn(key, values)
+            float(values[key])  # a number
 
 
 if __name__ == "__main__":

@@ -236,7 +236,8 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
       "loop_rejected_score: %zu\nloop_rejected_edge: %zu\nloop_rejected_overlap: %zu\n"
       "loop_rejected_ambiguous: %zu\nloop_rejected_disagree: %zu\n"
       "loop_rejected_residual: %zu\nloop_optimizations: %zu\nloop_corrections: %zu\n"
-      "loop_max_residual: %.2f\nloop_closures_disagree: %s\nloop_submaps_built: %zu\n",
+      "loop_closures_partial: %zu\nloop_max_residual: %.2f\nloop_closures_disagree: %s\n"
+      "loop_submaps_built: %zu\n",
       c.scans, updates, sc.rejected, sc.no_tf, sc.stale, sc.odom_jumps, sc.time_jumps,
       c.resamplings,
       static_cast<double>(c.mutations) /
@@ -244,7 +245,7 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
       params_.slam.particles, wall_time_, c.scans / wall, duration, duration / wall, peakRssMb(),
       loop.searches, loop.candidates, loop.accepted, loop.rejected_score, loop.rejected_edge,
       loop.rejected_overlap, loop.rejected_ambiguous, loop.rejected_disagree,
-      loop.rejected_residual, loop.optimizations, loop.corrections, loop.max_residual,
+      loop.rejected_residual, loop.optimizations, loop.corrections, loop.partial, loop.max_residual,
       loop.disagree ? "true" : "false", loop.submaps_built);
   // The closures, for whoever wants to see why the map is as it is.
   const std::vector<StampedPose> history = pf.bestTrajectory();

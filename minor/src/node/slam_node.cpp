@@ -663,6 +663,13 @@ void SlamNode::diagnoseLoops(diagnostic_updater::DiagnosticStatusWrapper& stat) 
     ls = processor_.mapper().loopStats();
     late = processor_.mapper().loopLate();
   }
+  if (ls.disagree && !warned_disagree_) {
+    warned_disagree_ = true;
+    ROS_WARN(
+        "minor: %zu loop closure(s) disagreed with the rest of the graph and were dropped "
+        "(largest residual %.1f sigma): the map may be wrong",
+        ls.rejected_residual, ls.max_residual);
+  }
   if (ls.disagree)
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
                  "loop closures disagree with the graph: the map may be wrong");
@@ -675,6 +682,7 @@ void SlamNode::diagnoseLoops(diagnostic_updater::DiagnosticStatusWrapper& stat) 
   stat.add("searches", ls.searches);
   stat.add("candidates", ls.candidates);
   stat.add("closures accepted", ls.accepted);
+  stat.add("closures tying only across a corridor", ls.partial);
   stat.add("closures rejected", rejected);
   stat.add("rejected: score", ls.rejected_score);
   stat.add("rejected: on the window edge", ls.rejected_edge);

@@ -110,6 +110,7 @@ class SlamNode {
   RenderOptions render_options_;
   LatencyWindow latency_;
   LatencyWindow proc_times_{1000};
+  bool warned_disagree_ = false;  // diagnostics thread only
   double proc_time_sum_ = 0.0, proc_time_max_ = 0.0;
   size_t proc_count_ = 0;
 

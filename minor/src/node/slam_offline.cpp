@@ -149,5 +149,13 @@ int main(int argc, char** argv) {
     return 4;
   }
   std::cout << summary;
+  // Say when the map may be wrong: closures that the optimised graph could not
+  // agree with were disabled (two places taken for one, or odometry that failed).
+  const minor::LoopStats loop = processor->mapper().loopStats();
+  if (loop.disagree)
+    std::cerr << "slam_offline: warning: " << loop.rejected_residual
+              << " loop closure(s) disagreed with the rest of the graph and were dropped "
+                 "(largest residual after optimisation "
+              << loop.max_residual << " sigma): check the map before trusting it\n";
   return 0;
 }

@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
+#include <string>
+#include <vector>
 
 #include <tf2/LinearMath/Quaternion.h>
 
@@ -149,4 +152,40 @@ TEST(MsgConversion, OccupancyGridCarriesGeometryAndCells) {
   EXPECT_EQ(g.info.origin.position.y, 2.25);
   EXPECT_EQ(g.info.origin.orientation.w, 1.0);
   EXPECT_EQ(std::vector<int8_t>(g.data.begin(), g.data.end()), m.occupancy);
+}
+
+TEST(MsgConversion, GraphMarkersDrawNodesEdgesAndClosuresApart) {
+  std::vector<Pose2D> nodes;
+  for (int i = 0; i < 5; ++i)
+    nodes.emplace_back(i * 1.0, 0.5 * i, 0.0);
+  std::vector<LoopClosure> closures(3);
+  closures[0].from = 0, closures[0].to = 4;
+  closures[1].from = 1, closures[1].to = 3, closures[1].enabled = false;
+  closures[2].from = 2, closures[2].to = 9;  // names a node the graph does not have
+  visualization_msgs::MarkerArray msg;
+  toGraphMarkers(nodes, closures, "map", ros::Time(5.0), &msg);
+  std::map<std::string, visualization_msgs::Marker> by_ns;
+  for (const auto& m : msg.markers)
+    by_ns[m.ns] = m;
+  ASSERT_EQ(by_ns.size(), 4u);
+  EXPECT_EQ(by_ns["nodes"].points.size(), 5u);
+  EXPECT_EQ(by_ns["nodes"].header.frame_id, "map");
+  EXPECT_DOUBLE_EQ(by_ns["nodes"].points[3].x, 3.0);
+  EXPECT_DOUBLE_EQ(by_ns["nodes"].points[3].y, 1.5);
+  EXPECT_EQ(by_ns["edges"].type, visualization_msgs::Marker::LINE_STRIP);
+  EXPECT_EQ(by_ns["edges"].points.size(), 5u);
+  // One enabled closure from node 0 to node 4, one disabled from 1 to 3.
+  ASSERT_EQ(by_ns["closures"].points.size(), 2u);
+  EXPECT_DOUBLE_EQ(by_ns["closures"].points[1].x, 4.0);
+  ASSERT_EQ(by_ns["closures_disabled"].points.size(), 2u);
+  EXPECT_DOUBLE_EQ(by_ns["closures_disabled"].points[0].x, 1.0);
+  EXPECT_NE(by_ns["closures"].color.g, by_ns["closures_disabled"].color.g);
+
+  // Without closures (after ~reset): those markers are deleted, not left drawn.
+  toGraphMarkers(nodes, {}, "map", ros::Time(6.0), &msg);
+  for (const auto& m : msg.markers) {
+    if (m.ns == "closures" || m.ns == "closures_disabled") {
+      EXPECT_EQ(m.action, visualization_msgs::Marker::DELETE);
+    }
+  }
 }

@@ -216,8 +216,7 @@ TEST(ScanProcessor, OdometryDeskewsASweep) {
 // Issue 13 #2: one stale scan (5 s old, or stamped 0) used to be taken for a
 // clock jump back and wipe the map. It is dropped, whatever the clock policy.
 TEST(ScanProcessor, OneStaleScanDoesNotWipeTheMap) {
-  for (auto policy :
-       {ScanProcessor::Mode::kLive, ScanProcessor::Mode::kOffline}) {
+  for (auto policy : {ScanProcessor::Mode::kLive, ScanProcessor::Mode::kOffline}) {
     Drive d;
     ScanProcessor proc(testParams(), policy);
     for (int i = 0; i <= 40; ++i)
