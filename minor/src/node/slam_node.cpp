@@ -26,7 +26,7 @@ constexpr double kClockJumpBack = 1.0;  // s
 // The subscriber's own queue: deep, because its callback only hands scans on.
 constexpr uint32_t kSubscriberQueue = 100;
 // How long the processing thread waits for odometry at a sweep's end (deskew).
-constexpr double kSweepTfWait = 0.2;  // s
+constexpr double kSweepTfWait = 0.2;  // s (wall)
 
 // A warning at most every `period` seconds of wall time, whatever ROS time does.
 template <typename... Args>
@@ -137,6 +137,11 @@ SlamNode::~SlamNode() {
       ROS_INFO("minor: %s", message.c_str());
     else
       ROS_ERROR("minor: saving the map on exit failed: %s", message.c_str());
+    // The trajectory goes with the map, as ~save_map writes it.
+    if (saveTrajectory(&message))
+      ROS_INFO("minor: %s", message.c_str());
+    else
+      ROS_ERROR("minor: saving the trajectory on exit failed: %s", message.c_str());
   }
 }
 
@@ -278,8 +283,14 @@ void SlamNode::handleScan(const sensor_msgs::LaserScan& scan) {
     base = filter_base_frame_;
     with_odom = filter_with_odom_;
   }
-  if (end != scan.header.stamp && with_odom)
-    tf_buffer_.canTransform(params_.odom_frame, base, end, ros::Duration(kSweepTfWait));
+  // On wall time: a bag that has ended stops the ROS clock, and a wait on ROS time
+  // would then never end (the last scan of a bag was never processed).
+  if (end != scan.header.stamp && with_odom) {
+    const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(kSweepTfWait);
+    while (!tf_buffer_.canTransform(params_.odom_frame, base, end) &&
+           ros::WallTime::now() < give_up && ros::ok())
+      ros::WallDuration(0.002).sleep();
+  }
   const ros::WallTime start = ros::WallTime::now();
   std::lock_guard<std::mutex> lock(state_mutex_);
   const ScanProcessor::Outcome outcome = processor_.process(scan, tf_buffer_);
@@ -517,6 +528,10 @@ void SlamNode::checkOdomFrame(const ros::TimerEvent&) {
   // Odometry exists only if odom is above the base in the tree: our own
   // map->odom makes the frame exist without any odometry behind it.
   std::lock_guard<std::mutex> lock(receive_mutex_);
+  // Not before the first scan: on simulated time the timer fires at the first
+  // /clock, which a bag plays before its first odometry tf.
+  if (scans_received_ == 0)
+    return;
   const bool connected = isAncestor(tf_buffer_, params_.odom_frame, filter_base_frame_);
   if (filter_with_odom_ && !connected) {
     ROS_WARN("minor: no odometry (%s is not above %s in tf); mapping on scans alone until it is",
