@@ -9,6 +9,7 @@ import shutil
 import subprocess
 
 ENV_SLAM_OFFLINE = "MINOR_SLAM_OFFLINE"
+ENV_SLAM_NODE = "MINOR_SLAM_NODE"
 
 # <repo>/minor/src/minor/binaries.py -> <repo>; realpath: the devel space imports
 # this file through its src/minor link, and the build lives in the checkout.
@@ -28,27 +29,26 @@ def _executable(path):
     return os.path.isfile(path) and os.access(path, os.X_OK)
 
 
-def find_slam_offline():
-    """Path of the slam_offline binary, or None if it is not built.
+def find_executable(name, env_var):
+    """Path of one of the package's built executables, or None if it is not built.
 
-    In this order: $MINOR_SLAM_OFFLINE, taken as given even if it is wrong (an
-    explicit choice, so a typo must not silently run another build); the
-    checkout's own workspace, build/ws/devel/lib/minor/slam_offline, so that
-    the tools run this checkout's build whatever workspace is sourced; what the
-    sourced workspaces have (`catkin_find minor slam_offline`, devel or
-    install); the PATH.
+    In this order: $<env_var>, taken as given even if it is wrong (an explicit
+    choice, so a typo must not silently run another build); the checkout's own
+    workspace, build/ws/devel/lib/minor/<name>, so that the tools run this
+    checkout's build whatever workspace is sourced; what the sourced workspaces
+    have (`catkin_find minor <name>`, devel or install); the PATH.
     """
-    given = os.environ.get(ENV_SLAM_OFFLINE)
+    given = os.environ.get(env_var)
     if given:
         return given
     ws = checkout_workspace()
     if ws:
-        built = os.path.join(ws, "devel", "lib", "minor", "slam_offline")
+        built = os.path.join(ws, "devel", "lib", "minor", name)
         if _executable(built):
             return built
     if shutil.which("catkin_find"):
         try:
-            out = subprocess.run(["catkin_find", "minor", "slam_offline"],
+            out = subprocess.run(["catkin_find", "minor", name],
                                  stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
                                  universal_newlines=True, timeout=30).stdout
         except (OSError, subprocess.SubprocessError):
@@ -56,4 +56,14 @@ def find_slam_offline():
         for line in out.splitlines():
             if _executable(line.strip()):
                 return line.strip()
-    return shutil.which("slam_offline")
+    return shutil.which(name)
+
+
+def find_slam_offline():
+    """Path of the slam_offline binary ($MINOR_SLAM_OFFLINE first), or None."""
+    return find_executable("slam_offline", ENV_SLAM_OFFLINE)
+
+
+def find_slam_node():
+    """Path of the slam_node binary ($MINOR_SLAM_NODE first), or None."""
+    return find_executable("slam_node", ENV_SLAM_NODE)
