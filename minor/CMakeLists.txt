@@ -74,6 +74,7 @@ target_link_libraries(benchmark_building ${PROJECT_NAME}_core)
 
 # --- the ROS shell: message conversion, parameters, the node, the offline runner ---
 add_library(${PROJECT_NAME}_ros
+  src/node/gmapping_names.cpp
   src/node/map_files.cpp
   src/node/msg_conversion.cpp
   src/node/offline_runner.cpp
@@ -104,6 +105,7 @@ install(DIRECTORY include/${PROJECT_NAME}/
 # --- Python executables, and the package's data ---
 catkin_install_python(PROGRAMS
   scripts/autodrive
+  scripts/benchmark_live
   scripts/benchmark_radish
   scripts/demo_recorder
   scripts/benchmark_sim

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates minor/config/slam.yaml and the README's parameter table from the
-# defaults compiled into the node (slam_params.h), so the three never drift.
+# defaults compiled into the node (slam_params.h), so the three never drift, and
+# the README's GMapping -> minor table from src/node/gmapping_names.cpp.
 set -euo pipefail
 . "$(dirname "$0")/common.sh"
 OFFLINE="$WS/devel/lib/minor/slam_offline"
@@ -23,4 +24,16 @@ if n != 1:
     sys.exit("README.md has no params:begin/params:end block")
 open(path, "w").write(text)
 PY
-msg "regenerated minor/config/slam.yaml and the README parameter table"
+gmapping=$("$OFFLINE" --print-gmapping-markdown)
+/usr/bin/python3 - "$ROOT/README.md" "$gmapping" <<'PY'
+import re, sys
+path, table = sys.argv[1], sys.argv[2]
+text = open(path).read()
+head = "| GMapping | minor | note |\n|---|---|---|\n"
+new = "<!-- gmapping:begin -->\n" + head + table.strip() + "\n<!-- gmapping:end -->"
+text, n = re.subn(r"<!-- gmapping:begin -->.*?<!-- gmapping:end -->", new, text, flags=re.S)
+if n != 1:
+    sys.exit("README.md has no gmapping:begin/gmapping:end block")
+open(path, "w").write(text)
+PY
+msg "regenerated minor/config/slam.yaml and the README parameter and GMapping tables"

@@ -1,6 +1,7 @@
 // slam_node: PF-TinySLAM on `scan`, publishing `map` and the map->odom tf.
 #include <ros/ros.h>
 
+#include "gmapping_names.h"
 #include "slam_node.h"
 
 int main(int argc, char** argv) {
@@ -15,8 +16,11 @@ int main(int argc, char** argv) {
     ROS_FATAL("minor: not starting: %zu bad parameter(s)", errors.size());
     return 1;
   }
-  for (const std::string& name : minor::unknownParams(source))
-    ROS_WARN("minor: unknown parameter %s/%s is ignored", pnh.getNamespace().c_str(), name.c_str());
+  for (const std::string& name : minor::unknownParams(source)) {
+    const std::string hint = minor::gmappingHint(name);
+    ROS_WARN("minor: unknown parameter %s/%s is ignored%s%s", pnh.getNamespace().c_str(),
+             name.c_str(), hint.empty() ? "" : ": ", hint.c_str());
+  }
   minor::SlamNode node(nh, pnh, params);
   ros::spin();
   return 0;

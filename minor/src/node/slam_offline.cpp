@@ -4,11 +4,12 @@
 //
 //   slam_offline --bag FILE [--bag FILE ...] --out DIR [--params FILE.yaml]
 //                [--scan-topic /scan] [--progress | --quiet] [_name:=value ...]
-//   slam_offline --print-params | --print-params-markdown
+//   slam_offline --print-params | --print-params-markdown | --print-gmapping-markdown
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "gmapping_names.h"
 #include "offline_runner.h"
 #include "param_source.h"
 #include "slam_params.h"
@@ -21,14 +22,15 @@ void usage() {
          "                    [--scan-topic /scan] [--progress | --quiet] [_name:=value ...]\n"
          "  --progress  a progress line every 10 s (on a terminal: rewritten every 2 s)\n"
          "  --quiet     no progress line\n"
-         "       slam_offline --print-params | --print-params-markdown\n";
+         "       slam_offline --print-params | --print-params-markdown | "
+         "--print-gmapping-markdown\n";
 }
 
 struct Arguments {
   std::vector<std::string> bags;
   std::string out_dir, params_file, scan_topic = "/scan";
   std::vector<std::pair<std::string, std::string>> overrides;
-  bool print_params = false, print_markdown = false, help = false;
+  bool print_params = false, print_markdown = false, print_gmapping = false, help = false;
   minor::OfflineRunner::Progress progress = minor::OfflineRunner::Progress::kAuto;
 };
 
@@ -66,6 +68,8 @@ bool parseArguments(int argc, char** argv, Arguments* args) {
       args->print_params = true;
     } else if (a == "--print-params-markdown") {
       args->print_markdown = true;
+    } else if (a == "--print-gmapping-markdown") {
+      args->print_gmapping = true;
     } else if (a == "-h" || a == "--help") {
       args->help = true;
     } else if (a.size() > 3 && a[0] == '_' && a.find(":=") != std::string::npos) {
@@ -91,6 +95,10 @@ int main(int argc, char** argv) {
     usage();
     return 0;
   }
+  if (args.print_gmapping) {
+    std::cout << minor::formatGmappingMarkdown();
+    return 0;
+  }
   minor::MapParamSource source;
   if (!args.params_file.empty()) {
     std::string err;
@@ -105,8 +113,11 @@ int main(int argc, char** argv) {
   const std::vector<std::string> errors = minor::loadParams(source, &params);
   // Every name given must be a parameter we know: typos should not pass silently.
   const std::vector<std::string> unknown = minor::unknownParams(source);
-  for (const std::string& name : unknown)
-    std::cerr << "slam_offline: unknown parameter '" << name << "'\n";
+  for (const std::string& name : unknown) {
+    const std::string hint = minor::gmappingHint(name);
+    std::cerr << "slam_offline: unknown parameter '" << name << "'" << (hint.empty() ? "" : ": ")
+              << hint << "\n";
+  }
   for (const std::string& e : errors)
     std::cerr << "slam_offline: bad parameter " << e << "\n";
   if (!unknown.empty() || !errors.empty())
