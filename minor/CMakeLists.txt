@@ -111,10 +111,12 @@ catkin_install_python(PROGRAMS
   scripts/benchmark_sim
   scripts/benchmark_worlds
   scripts/evaluate
+  scripts/in_terminal
   scripts/make_world_maps
   scripts/sim_node
   scripts/static_transform
   scripts/teleop_keyboard
+  scripts/tf_relay
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY config launch rviz worlds

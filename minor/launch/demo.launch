@@ -3,8 +3,8 @@
 <launch>
   <arg name="world" default="turtlebot3_world" doc="simulated world (see sim.launch)"/>
   <arg name="out" default="$(env HOME)/minor_demo" doc="output folder"/>
-  <arg name="particles" default="10" doc="number of particles"/>
-  <arg name="use_odom" default="true" doc="use odometry; false maps on scans alone"/>
+  <arg name="particles" default="" doc="number of particles; empty: the params file's (10)"/>
+  <arg name="use_odom" default="" doc="true/false: use odometry; empty: the params file's (true)"/>
   <arg name="speed" default="3.0" doc="simulated seconds per wall second"/>
   <arg name="loops" default="1" doc="laps of the route"/>
   <arg name="seed" default="1" doc="simulator noise seed"/>
@@ -13,7 +13,7 @@
   <arg name="range_noise" default="true" doc="LDS-01 data-sheet range noise"/>
   <arg name="sweep_skew" default="true" doc="beams cast along the sweep"/>
   <arg name="params" default="$(find minor)/config/slam.yaml" doc="YAML file of node parameters"/>
-  <arg name="record" default="false" doc="also record a bag of the run"/>
+  <arg name="record" default="false" doc="also record a bag of the run (the simulator's topics, not minor's outputs)"/>
   <arg name="bag_file" default="$(arg out)/run.bag" doc="where record writes (its folder must exist)"/>
   <arg name="stop_when_done" default="true" doc="shut the launch down once the run is scored"/>
 

@@ -3,13 +3,14 @@
 <launch>
   <arg name="world" default="turtlebot3_world" doc="simulated world (see sim.launch)"/>
   <arg name="rviz" default="true" doc="start rviz with minor/rviz/slam.rviz"/>
-  <arg name="teleop" default="false" doc="open the keyboard teleop in its own terminal"/>
+  <arg name="teleop" default="false" doc="start the keyboard teleop (in `terminal`)"/>
+  <arg name="terminal" default="xterm -e" doc="command that opens a terminal for teleop; empty, or not installed: this terminal"/>
   <arg name="autodrive" default="false" doc="drive the world's route automatically"/>
   <arg name="loops" default="1" doc="autodrive: laps of the route"/>
-  <arg name="use_odom" default="true" doc="use odometry; false maps on scans alone"/>
-  <arg name="particles" default="10" doc="number of particles"/>
+  <arg name="use_odom" default="" doc="true/false: use odometry; empty: the params file's (true)"/>
+  <arg name="particles" default="" doc="number of particles; empty: the params file's (10)"/>
   <arg name="params" default="$(find minor)/config/slam.yaml" doc="YAML file of node parameters"/>
-  <arg name="record" default="false" doc="record scan, tf, odom, ground truth and clock to a bag"/>
+  <arg name="record" default="false" doc="record the simulator's scan, tf, odom, ground truth and clock to a bag (not minor's outputs)"/>
   <arg name="bag_file" default="$(env HOME)/minor_run.bag" doc="where record writes"/>
   <arg name="use_sim_time" default="false" doc="run the simulator on simulated time"/>
   <arg name="speed" default="1.0" doc="simulated seconds per wall second (with use_sim_time)"/>
@@ -33,10 +34,15 @@
     <param name="loops" value="$(arg loops)"/>
   </node>
 
-  <include if="$(arg teleop)" file="$(find minor)/launch/teleop.launch"/>
+  <include if="$(arg teleop)" file="$(find minor)/launch/teleop.launch">
+    <arg name="terminal" value="$(arg terminal)"/>
+  </include>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find minor)/rviz/slam.rviz"/>
 
+  <!-- The simulator's topics only: minor's map, particles, pose, trajectory and
+       diagnostics stay out. Its map -> odom shares /tf with the odometry and goes in;
+       bag.launch (tf_relay) drops it on replay, slam_offline never reads it. -->
   <node if="$(arg record)" pkg="rosbag" type="record" name="record"
         args="-O $(arg bag_file) /scan /tf /tf_static /odom /ground_truth/odom /clock"/>
 </launch>

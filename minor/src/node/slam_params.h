@@ -26,7 +26,7 @@ struct NodeParams {
   double occupied_threshold = 0.25;
   double occupied_peak_fraction = 0.4;
   int occupied_peak_radius = 2;
-  std::string map_file = "minor_map";
+  std::string map_file = "~/minor_map";
   bool save_map_on_exit = false;
 
   NodeParams();
@@ -178,8 +178,10 @@ void visitParams(NodeParams& p, F&& f) {
     "how far the map->odom tf is future-dated");
   f("scan_queue_size", p.scan_queue_size, "", closed(1, 1000),
     "scans waiting for processing; older ones are dropped");
-  f("map_file", p.map_file, "", kAny, "base path that ~save_map writes (.pgm, .yaml, .minorgrid)");
-  f("save_map_on_exit", p.save_map_on_exit, "", kAny, "save the map to map_file on shutdown");
+  f("map_file", p.map_file, "", kAny,
+    "base path that ~save_map writes (.pgm, .yaml, .png, .minorgrid, _trajectory.csv; ~ is home)");
+  f("save_map_on_exit", p.save_map_on_exit, "", kAny,
+    "save the map and the trajectory to map_file on shutdown");
 }
 
 /// Reads every parameter (missing ones keep their defaults), checks each against

@@ -189,7 +189,7 @@ def test_comparison_accepts_equal_numbers_in_other_spellings(tmp_path):
     (lambda t: t.replace("resolution: 0.05\n", ""), "resolution"),
     (lambda t: t + "no_such_param: 1\n", "no_such_param"),
     (lambda t: t.replace("use_odom: true", "use_odom: false"), "use_odom"),
-    (lambda t: t.replace("map_file: minor_map", "map_file: other"), "map_file"),
+    (lambda t: t.replace("map_file: ", "map_file: other"), "map_file"),
     (lambda t: t + "particles: 10\n", "more than once"),
 ])
 def test_comparison_catches_config_mismatch(tmp_path, edit, expect):
