@@ -113,6 +113,7 @@ catkin_install_python(PROGRAMS
   scripts/evaluate
   scripts/in_terminal
   scripts/make_world_maps
+  scripts/serve_map
   scripts/sim_node
   scripts/static_transform
   scripts/teleop_keyboard

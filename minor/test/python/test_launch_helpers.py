@@ -82,3 +82,23 @@ def test_tf_relay_drops_the_map_frames_transforms_only():
     assert [(t.header.frame_id, t.child_frame_id) for t in kept] == [
         ("odom", "base_footprint"), ("base_footprint", "base_scan")]
     assert len(relay.kept(ts, "world")) == len(ts)
+
+
+def test_serve_map_message_is_the_saved_map(tmp_path):
+    try:
+        serve_map = load_script("serve_map")
+    except ImportError as e:
+        pytest.skip("no rospy: %s" % e)
+    import numpy as np
+    import rospy
+    from minor import map_io
+    occ = np.full((3, 4), -1, dtype=np.int8)
+    occ[0, 0] = 100   # the origin's cell: first in the message
+    occ[2, 3] = 0
+    yaml_path = map_io.write_map(str(tmp_path / "m"), occ, 0.1, (-1.0, -2.0, 0.0))
+    msg = serve_map.to_message(map_io.load_map(yaml_path), "map", rospy.Time(5))
+    assert (msg.info.width, msg.info.height) == (4, 3)
+    assert msg.info.resolution == pytest.approx(0.1)
+    assert (msg.info.origin.position.x, msg.info.origin.position.y) == (-1.0, -2.0)
+    assert msg.data[0] == 100 and msg.data[-1] == 0 and msg.data[1] == -1
+    assert msg.header.frame_id == "map"

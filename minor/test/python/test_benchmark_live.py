@@ -1,0 +1,88 @@
+"""benchmark_live end to end on a tiny generated bag (its own master on a free port,
+slam_node on sim time, rosbag play, slam_offline), so that the script cannot rot;
+and its trajectory comparison on made-up trajectories. No timing is asserted."""
+
+import math
+import os
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from minor.binaries import find_slam_node
+from minor.live_benchmark import compare_trajectories
+from minor.trajectory import Trajectory, se2_relative
+from offline_tool import SLAM_OFFLINE
+
+PKG = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+SCRIPT = os.path.join(PKG, "scripts", "benchmark_live")
+NODE = find_slam_node()
+
+
+def _traj(rows):
+    a = np.array(rows, dtype=float)
+    return Trajectory.from_arrays(a[:, 0], a[:, 1], a[:, 2], a[:, 3])
+
+
+def test_compare_finds_the_first_difference_and_missing_scans():
+    offline = _traj([(1.0, 0, 0, 0), (2.0, 1, 0, 0), (3.0, 2, 0, 0.1), (4.0, 3, 0, 0)])
+    same = compare_trajectories(offline, offline)
+    assert same["first_difference"] is None and same["only_offline"] == []
+    live = _traj([(1.0, 0, 0, 0), (3.0, 2.01, 0, 0.1), (4.0, 3, 0.5, 0)])
+    c = compare_trajectories(live, offline)
+    assert c["only_offline"] == [2.0] and c["only_live"] == []
+    assert c["first_difference"]["t"] == 3.0 and c["first_difference"]["index"] == 2
+    assert math.isclose(c["first_difference"]["xy"], 0.01, abs_tol=1e-9)
+    assert math.isclose(c["max_xy"], 0.5)
+
+
+def test_missing_relations_is_a_clear_error(tmp_path):
+    bag = tmp_path / "x.bag"
+    bag.write_bytes(b"")
+    res = subprocess.run([sys.executable, SCRIPT, "--bag", str(bag), "--out", str(tmp_path)],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         universal_newlines=True, timeout=60)
+    assert res.returncode == 1
+    assert "no relations file %s" % (tmp_path / "x.relations") in res.stdout
+
+
+@pytest.mark.skipif(not NODE or not SLAM_OFFLINE, reason="slam_node / slam_offline not built")
+def test_benchmark_live_on_a_tiny_bag(tmp_path):
+    try:
+        import make_test_bag
+    except ImportError as e:
+        pytest.skip("cannot make the test bag: %s" % e)
+    bag = str(tmp_path / "room.bag")
+    n = make_test_bag.write_bag(bag, duration=10.0, seed=2)
+    # Relations from the ground truth of the synthetic run, at the scan stamps.
+    stamps = [1000.0 + k * make_test_bag.SCAN_PERIOD for k in range(n)]
+    truth = np.array([make_test_bag.true_pose(k * make_test_bag.SCAN_PERIOD) for k in range(n)])
+    with open(str(tmp_path / "room.relations"), "w") as f:
+        for i in range(0, n - 5, 3):
+            r = se2_relative(truth[i:i + 1], truth[i + 5:i + 6])[0]
+            f.write("%.6f %.6f %.6f %.6f 0 0 0 %.6f\n" % (stamps[i], stamps[i + 5], r[0], r[1],
+                                                         r[2]))
+    out = tmp_path / "out"
+    res = subprocess.run([sys.executable, SCRIPT, "--bag", bag, "--rate", "2", "--seed", "3",
+                          "--params", os.path.join(PKG, "config", "slam.yaml"),
+                          "--loop-closure", "false", "--node", NODE, "--offline", SLAM_OFFLINE,
+                          "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         universal_newlines=True, timeout=600)
+    assert res.returncode == 0, res.stdout
+    text = res.stdout
+    for label in ("live error", "offline error", "difference", "drops by cause",
+                  "stamp-to-tf latency", "map update time", "CPU", "trajectories"):
+        assert label in text, "no '%s' line:\n%s" % (label, text)
+    assert "base frame base_footprint" in text   # the scan frame's parent in the bag
+    received = int(re.search(r"scans +(\d+) received", text).group(1))
+    assert received == n, text
+    live_csv = out / "room_loop_false" / "live_r2" / "map_trajectory.csv"
+    offline_csv = out / "room_loop_false" / "offline" / "trajectory.csv"
+    assert live_csv.is_file() and offline_csv.is_file()
+    assert (out / "room_loop_false" / "live_r2" / "map.yaml").is_file()
+    err = re.search(r"live error +([0-9.]+) ", text)
+    assert err and float(err.group(1)) < 0.1, text
+    assert re.search(r"^\| room \| 2 \| ", text, re.M), text
