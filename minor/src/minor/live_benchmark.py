@@ -215,13 +215,16 @@ class Diagnostics:
 
 
 def accounted(d):
-    """True when every scan the node received is processed, gated or counted lost."""
+    """True when every scan the node received is processed, gated, counted lost or
+    still waiting in its tf filter. (A scan that arrived just before its tf waits
+    there for the next tf, which after a bag's last scan never comes.)"""
     if not d:
         return False
     received = d.get("scans received", 0.0)
     done = (d.get("scans processed (filter updates)", 0.0) + d.get("scans gated (travel)", 0.0)
-            + d.get("scans not processed", 0.0) + d.get("dropped while paused", 0.0))
-    return received > 0 and done >= received and d.get("waiting for tf now", 0.0) == 0
+            + d.get("scans not processed", 0.0) + d.get("dropped while paused", 0.0)
+            + d.get("waiting for tf now", 0.0))
+    return received > 0 and done >= received
 
 
 class LiveRun:
@@ -375,6 +378,8 @@ def format_report(name, rate, live, live_scores, offline, comparison):
                     d.get("scans gated (travel)", 0), d.get("scans not processed", 0)))
     lines.append("  drops by cause   %s" % (", ".join("%s %d" % kv for kv in drops)
                                              + " (total %d)" % total))
+    lines.append("  at the end       %d scans still waiting for tf in the node's filter"
+                 % d.get("waiting for tf now", 0))
     lines.append("  stamp-to-tf latency (s of bag time, last 2000 scans)  "
                  + ", ".join("%s %.4f" % (label, d.get(key, float("nan")))
                              for label, key in LATENCY_KEYS)
