@@ -338,10 +338,11 @@ class LiveRun:
                 "messages": [traj_message, map_message]}
 
 
-def bag_duration(bag_path):
+def bag_duration(bag_path, scan_topic="/scan"):
+    """(seconds of data, scans) of a bag."""
     import rosbag
     with rosbag.Bag(bag_path) as bag:
-        return bag.get_end_time() - bag.get_start_time()
+        return bag.get_end_time() - bag.get_start_time(), bag.get_message_count(scan_topic)
 
 
 def run_offline(offline_bin, bag, relations, out_dir, params, overrides):
@@ -373,8 +374,10 @@ def format_report(name, rate, live, live_scores, offline, comparison):
                  % (live_scores.get("trans_mean_m", float("nan")) - offline["trans_mean"]))
     drops = [(label, int(d.get(key, 0))) for label, key in DROP_KEYS]
     total = sum(v for label, v in drops if label != "time jumps")
-    lines.append("  scans            %d received, %d filter updates, %d gated, %d not processed"
-                 % (d.get("scans received", 0), d.get("scans processed (filter updates)", 0),
+    lines.append("  scans            %d received of %d in the bag, %d filter updates, %d gated, "
+                 "%d not processed"
+                 % (d.get("scans received", 0), live.get("bag_scans", -1),
+                    d.get("scans processed (filter updates)", 0),
                     d.get("scans gated (travel)", 0), d.get("scans not processed", 0)))
     lines.append("  drops by cause   %s" % (", ".join("%s %d" % kv for kv in drops)
                                              + " (total %d)" % total))
@@ -466,7 +469,7 @@ def benchmark(bag, relations, rates, params, seed, loop_closure, out_dir, node_b
            "as in the parameters" if loop_closure is None else str(loop_closure).lower()))
     offline = run_offline(offline_bin, bag, relations, os.path.join(out_dir, "offline"), params,
                           overrides)
-    duration = bag_duration(bag)
+    duration, bag_scans = bag_duration(bag)
     master = private_master()
     diag = Diagnostics()
     rows = []
@@ -475,6 +478,7 @@ def benchmark(bag, relations, rates, params, seed, loop_closure, out_dir, node_b
             run_dir = os.path.join(out_dir, "live_r%g" % rate)
             live = LiveRun(master, node_bin, bag, params, run_dir, rate, seed, base_frame,
                            loop_closure, diag).run(duration)
+            live["bag_scans"] = bag_scans
             live_scores = score(live["trajectory"], relations)
             comparison = compare_trajectories(load_csv(live["trajectory"]),
                                               load_csv(offline["trajectory"]))

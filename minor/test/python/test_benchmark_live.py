@@ -77,8 +77,8 @@ def test_benchmark_live_on_a_tiny_bag(tmp_path):
                   "stamp-to-tf latency", "map update time", "CPU", "trajectories"):
         assert label in text, "no '%s' line:\n%s" % (label, text)
     assert "base frame base_footprint" in text   # the scan frame's parent in the bag
-    received = int(re.search(r"scans +(\d+) received", text).group(1))
-    assert received == n, text
+    m = re.search(r"scans +(\d+) received of (\d+) in the bag", text)
+    assert m and int(m.group(1)) == n and int(m.group(2)) == n, text
     live_csv = out / "room_loop_false" / "live_r2" / "map_trajectory.csv"
     offline_csv = out / "room_loop_false" / "offline" / "trajectory.csv"
     assert live_csv.is_file() and offline_csv.is_file()
