@@ -88,8 +88,8 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
   map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   metadata_pub_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
   trajectory_pub_ = nh_.advertise<nav_msgs::Path>("trajectory", 1, true);
-  map_timer_ = render_nh.createTimer(ros::Duration(params_.map_update_interval),
-                                     &SlamNode::onMapTimer, this);
+  map_timer_ = render_nh.createWallTimer(ros::WallDuration(params_.map_update_interval),
+                                         &SlamNode::onMapTimer, this);
   dynamic_map_srv_ = render_nh.advertiseService("dynamic_map", &SlamNode::dynamicMap, this);
   save_srv_ = render_pnh.advertiseService("save_map", &SlamNode::saveMapService, this);
   save_trajectory_srv_ =
@@ -100,10 +100,11 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
   pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", 1);
   reset_srv_ = pnh_.advertiseService("reset", &SlamNode::resetService, this);
   pause_srv_ = pnh_.advertiseService("pause", &SlamNode::pauseService, this);
-  tf_timer_ = nh_.createTimer(ros::Duration(params_.transform_publish_period),
-                              &SlamNode::publishTransform, this);
+  tf_timer_ = nh_.createWallTimer(ros::WallDuration(params_.transform_publish_period),
+                                  &SlamNode::publishTransform, this);
   if (params_.slam.use_odom)
-    odom_check_timer_ = nh_.createTimer(ros::Duration(2.0), &SlamNode::checkOdomFrame, this);
+    odom_check_timer_ =
+        nh_.createWallTimer(ros::WallDuration(2.0), &SlamNode::checkOdomFrame, this);
   // Wall time: diagnostics and the clock watchdog must run when /clock does not.
   wall_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &SlamNode::onWallTick, this);
   diagnostics_.setHardwareID("none");
@@ -397,7 +398,7 @@ void SlamNode::publishTrajectory() {
   trajectory_pub_.publish(path);
 }
 
-void SlamNode::onMapTimer(const ros::TimerEvent&) {
+void SlamNode::onMapTimer(const ros::WallTimerEvent&) {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     if (!map_changed_)
@@ -481,7 +482,7 @@ bool SlamNode::saveTrajectoryService(std_srvs::Trigger::Request&,
 
 // --- main thread ---
 
-void SlamNode::publishTransform(const ros::TimerEvent&) {
+void SlamNode::publishTransform(const ros::WallTimerEvent&) {
   geometry_msgs::TransformStamped t;
   bool with_odom;
   std::string base;
@@ -524,7 +525,7 @@ void SlamNode::onWallTick(const ros::WallTimerEvent&) {
   diagnostics_.force_update();
 }
 
-void SlamNode::checkOdomFrame(const ros::TimerEvent&) {
+void SlamNode::checkOdomFrame(const ros::WallTimerEvent&) {
   // Odometry exists only if odom is above the base in the tree: our own
   // map->odom makes the frame exist without any odometry behind it.
   std::lock_guard<std::mutex> lock(receive_mutex_);

@@ -56,7 +56,7 @@ class SlamNode {
   void processLoop();
   void handleScan(const sensor_msgs::LaserScan& scan);
   // Render thread.
-  void onMapTimer(const ros::TimerEvent&);
+  void onMapTimer(const ros::WallTimerEvent&);
   /// Brings the render up to date with the best history (render thread only).
   void syncRender();
   void mapHeader(nav_msgs::OccupancyGrid* map) const;
@@ -67,9 +67,9 @@ class SlamNode {
   bool saveMap(std::string* message);
   bool saveTrajectory(std::string* message);
   // Main thread.
-  void publishTransform(const ros::TimerEvent&);
+  void publishTransform(const ros::WallTimerEvent&);
   void onWallTick(const ros::WallTimerEvent&);
-  void checkOdomFrame(const ros::TimerEvent&);
+  void checkOdomFrame(const ros::WallTimerEvent&);
   bool resetService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
   bool pauseService(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -95,8 +95,9 @@ class SlamNode {
 
   ros::Publisher map_pub_, metadata_pub_, particles_pub_, pose_pub_, trajectory_pub_;
   ros::ServiceServer dynamic_map_srv_, save_srv_, save_trajectory_srv_, reset_srv_, pause_srv_;
-  ros::Timer tf_timer_, map_timer_, odom_check_timer_;
-  ros::WallTimer wall_timer_;
+  // Wall timers all: on simulated time roscpp polls its ROS-time timers every
+  // millisecond, which cost more CPU than the filter on a bag played at -r 2.
+  ros::WallTimer tf_timer_, map_timer_, odom_check_timer_, wall_timer_;
   diagnostic_updater::Updater diagnostics_;
 
   // The processor and everything read from it; held while a scan is processed
