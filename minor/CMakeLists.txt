@@ -75,6 +75,7 @@ target_link_libraries(benchmark_building ${PROJECT_NAME}_core)
 
 # --- the ROS shell: message conversion, parameters, the node, the offline runner ---
 add_library(${PROJECT_NAME}_ros
+  src/node/gmapping_names.cpp
   src/node/map_files.cpp
   src/node/msg_conversion.cpp
   src/node/offline_runner.cpp
@@ -105,15 +106,19 @@ install(DIRECTORY include/${PROJECT_NAME}/
 # --- Python executables, and the package's data ---
 catkin_install_python(PROGRAMS
   scripts/autodrive
+  scripts/benchmark_live
   scripts/benchmark_radish
   scripts/demo_recorder
   scripts/benchmark_sim
   scripts/benchmark_worlds
   scripts/evaluate
+  scripts/in_terminal
   scripts/make_world_maps
+  scripts/serve_map
   scripts/sim_node
   scripts/static_transform
   scripts/teleop_keyboard
+  scripts/tf_relay
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY config launch rviz worlds

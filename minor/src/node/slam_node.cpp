@@ -26,7 +26,7 @@ constexpr double kClockJumpBack = 1.0;  // s
 // The subscriber's own queue: deep, because its callback only hands scans on.
 constexpr uint32_t kSubscriberQueue = 100;
 // How long the processing thread waits for odometry at a sweep's end (deskew).
-constexpr double kSweepTfWait = 0.2;  // s
+constexpr double kSweepTfWait = 0.2;  // s (wall)
 
 // A warning at most every `period` seconds of wall time, whatever ROS time does.
 template <typename... Args>
@@ -90,8 +90,8 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
   trajectory_pub_ = nh_.advertise<nav_msgs::Path>("trajectory", 1, true);
   if (params_.slam.loop.enabled)
     graph_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("loop_graph", 1, true);
-  map_timer_ = render_nh.createTimer(ros::Duration(params_.map_update_interval),
-                                     &SlamNode::onMapTimer, this);
+  map_timer_ = render_nh.createWallTimer(ros::WallDuration(params_.map_update_interval),
+                                         &SlamNode::onMapTimer, this);
   dynamic_map_srv_ = render_nh.advertiseService("dynamic_map", &SlamNode::dynamicMap, this);
   save_srv_ = render_pnh.advertiseService("save_map", &SlamNode::saveMapService, this);
   save_trajectory_srv_ =
@@ -102,10 +102,11 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
   pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", 1);
   reset_srv_ = pnh_.advertiseService("reset", &SlamNode::resetService, this);
   pause_srv_ = pnh_.advertiseService("pause", &SlamNode::pauseService, this);
-  tf_timer_ = nh_.createTimer(ros::Duration(params_.transform_publish_period),
-                              &SlamNode::publishTransform, this);
+  tf_timer_ = nh_.createWallTimer(ros::WallDuration(params_.transform_publish_period),
+                                  &SlamNode::publishTransform, this);
   if (params_.slam.use_odom)
-    odom_check_timer_ = nh_.createTimer(ros::Duration(2.0), &SlamNode::checkOdomFrame, this);
+    odom_check_timer_ =
+        nh_.createWallTimer(ros::WallDuration(2.0), &SlamNode::checkOdomFrame, this);
   // Wall time: diagnostics and the clock watchdog must run when /clock does not.
   wall_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &SlamNode::onWallTick, this);
   diagnostics_.setHardwareID("none");
@@ -141,6 +142,11 @@ SlamNode::~SlamNode() {
       ROS_INFO("minor: %s", message.c_str());
     else
       ROS_ERROR("minor: saving the map on exit failed: %s", message.c_str());
+    // The trajectory goes with the map, as ~save_map writes it.
+    if (saveTrajectory(&message))
+      ROS_INFO("minor: %s", message.c_str());
+    else
+      ROS_ERROR("minor: saving the trajectory on exit failed: %s", message.c_str());
   }
 }
 
@@ -282,8 +288,14 @@ void SlamNode::handleScan(const sensor_msgs::LaserScan& scan) {
     base = filter_base_frame_;
     with_odom = filter_with_odom_;
   }
-  if (end != scan.header.stamp && with_odom)
-    tf_buffer_.canTransform(params_.odom_frame, base, end, ros::Duration(kSweepTfWait));
+  // On wall time: a bag that has ended stops the ROS clock, and a wait on ROS time
+  // would then never end (the last scan of a bag was never processed).
+  if (end != scan.header.stamp && with_odom) {
+    const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(kSweepTfWait);
+    while (!tf_buffer_.canTransform(params_.odom_frame, base, end) &&
+           ros::WallTime::now() < give_up && ros::ok())
+      ros::WallDuration(0.002).sleep();
+  }
   const ros::WallTime start = ros::WallTime::now();
   std::lock_guard<std::mutex> lock(state_mutex_);
   const ScanProcessor::Outcome outcome = processor_.process(scan, tf_buffer_);
@@ -407,7 +419,7 @@ void SlamNode::publishTrajectory() {
   trajectory_pub_.publish(path);
 }
 
-void SlamNode::onMapTimer(const ros::TimerEvent&) {
+void SlamNode::onMapTimer(const ros::WallTimerEvent&) {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     if (!map_changed_)
@@ -492,7 +504,7 @@ bool SlamNode::saveTrajectoryService(std_srvs::Trigger::Request&,
 
 // --- main thread ---
 
-void SlamNode::publishTransform(const ros::TimerEvent&) {
+void SlamNode::publishTransform(const ros::WallTimerEvent&) {
   geometry_msgs::TransformStamped t;
   bool with_odom;
   std::string base;
@@ -535,10 +547,14 @@ void SlamNode::onWallTick(const ros::WallTimerEvent&) {
   diagnostics_.force_update();
 }
 
-void SlamNode::checkOdomFrame(const ros::TimerEvent&) {
+void SlamNode::checkOdomFrame(const ros::WallTimerEvent&) {
   // Odometry exists only if odom is above the base in the tree: our own
   // map->odom makes the frame exist without any odometry behind it.
   std::lock_guard<std::mutex> lock(receive_mutex_);
+  // Not before the first scan: on simulated time the timer fires at the first
+  // /clock, which a bag plays before its first odometry tf.
+  if (scans_received_ == 0)
+    return;
   const bool connected = isAncestor(tf_buffer_, params_.odom_frame, filter_base_frame_);
   if (filter_with_odom_ && !connected) {
     ROS_WARN("minor: no odometry (%s is not above %s in tf); mapping on scans alone until it is",
