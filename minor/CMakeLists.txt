@@ -33,7 +33,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS diagnostic_updater geometry_msgs message_filters nav_msgs rosbag roscpp
-    sensor_msgs std_srvs tf2 tf2_msgs tf2_ros
+    sensor_msgs std_srvs tf2 tf2_msgs tf2_ros visualization_msgs
   DEPENDS EIGEN3
 )
 
@@ -49,8 +49,8 @@ add_library(${PROJECT_NAME}_core
   src/core/loop_back_end.cpp
   src/core/loop_closer.cpp
   src/core/map_export.cpp
-  src/core/map_update.cpp
   src/core/map_renderer.cpp
+  src/core/map_update.cpp
   src/core/mapper.cpp
   src/core/motion_model.cpp
   src/core/occupancy_grid.cpp
@@ -63,8 +63,9 @@ add_library(${PROJECT_NAME}_core
   src/core/thread_pool.cpp
   src/core/trajectory_map.cpp
 )
-target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${CERES_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_core ${CERES_LIBRARIES} Threads::Threads)
+# Ceres is the pose graph's private business: no public header includes it.
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${CERES_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_core PUBLIC Threads::Threads PRIVATE ${CERES_LIBRARIES})
 
 add_executable(benchmark_core src/benchmark/benchmark_core.cpp)
 target_include_directories(benchmark_core PRIVATE test/support)
