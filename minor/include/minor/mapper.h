@@ -34,9 +34,11 @@ class Mapper {
     kOdomJump,  // odometry moved implausibly far since the last scan: dropped
   };
 
-  /// `live`: loop closure never makes a scan wait (the node); otherwise a search's
-  /// result is awaited at the update it is due (the offline runner), so that
-  /// every run on the same data gives the same map.
+  /// `live`: loop closure never makes a scan wait, and a gated scan is tracked as
+  /// it comes, so that map->odom follows every scan (the node); otherwise a
+  /// search's result is awaited at the update it is due and gated scans are
+  /// tracked in batches (the offline runner), so that every run on the same data
+  /// gives the same map. The trajectory is the same either way.
   explicit Mapper(const SlamOptions& options, bool live = false);
 
   /// Takes one scan, in time order. Odometry is ignored unless options.use_odom.
@@ -101,6 +103,7 @@ class Mapper {
   std::vector<TrackedMotion> tracked_;
   std::vector<std::array<double, 9>> information_;  // each update's match curvature
   LoopBackEnd loop_;
+  bool live_;
 };
 
 }  // namespace minor

@@ -19,7 +19,8 @@ constexpr double kJumpSlackTheta = 0.5;  // rad
 
 }  // namespace
 
-Mapper::Mapper(const SlamOptions& options, bool live) : filter_(options), loop_(options, !live) {}
+Mapper::Mapper(const SlamOptions& options, bool live)
+    : filter_(options), loop_(options, !live), live_(live) {}
 
 void Mapper::reset() {
   filter_.reset();
@@ -78,7 +79,9 @@ Mapper::Outcome Mapper::addScan(ScanInput scan) {
       records_.push_back({scan.stamp, scan.odom, false});
       if (o.track_skipped_scans) {
         pending_tracks_.push_back({scan.stamp, *scan.odom, std::move(scan.points)});
-        if (pending_tracks_.size() >= kMaxPendingTracks)
+        // Live, at once, so that map->odom follows every scan; offline in batches,
+        // in parallel. The best map is the same until the next update either way.
+        if (live_ || pending_tracks_.size() >= kMaxPendingTracks)
           flushTracking();
       }
       return Outcome::kGated;

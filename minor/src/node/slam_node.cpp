@@ -314,10 +314,7 @@ void SlamNode::handleScan(const sensor_msgs::LaserScan& scan) {
       break;
     }
     case ScanProcessor::Outcome::kSkipped:
-      // Between updates the scan is placed on the best map now, so that
-      // map->odom follows every scan.
-      processor_.mapper().flushTracking();
-      break;
+      break;  // tracked on the best map already (a live Mapper): map->odom follows it
     case ScanProcessor::Outcome::kRejected:
       ROS_WARN_THROTTLE(5.0, "minor: %s (frame '%s', %zu ranges); skipped",
                         processor_.message().c_str(), scan.header.frame_id.c_str(),
@@ -436,8 +433,12 @@ void SlamNode::onMapTimer(const ros::WallTimerEvent&) {
   map_pub_.publish(map);
   map.data.swap(renderer_.imageCells());
   metadata_pub_.publish(map.info);
-  std::lock_guard<std::mutex> lock(render_stats_mutex_);
-  map_update_times_.add((ros::WallTime::now() - start).toSec());
+  {
+    // Alone: diagnose() takes state_mutex_ before this one, publishTrajectory()
+    // takes state_mutex_, so holding this over it deadlocks the two.
+    std::lock_guard<std::mutex> lock(render_stats_mutex_);
+    map_update_times_.add((ros::WallTime::now() - start).toSec());
+  }
   // Latched, and sent whether or not anyone listens now: late subscribers get it.
   publishTrajectory();
   publishGraph();

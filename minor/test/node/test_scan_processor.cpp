@@ -64,11 +64,14 @@ struct Drive {
   tf2::BufferCore tf{ros::Duration(1000.0)};
   double speed = 0.3;  // m/s: 0.06 m per scan
 
-  explicit Drive(bool with_odom = true) {
+  // odom_scale: odometry that counts this share of the true travel.
+  explicit Drive(bool with_odom = true, double odom_scale = 1.0) {
     tf.setTransform(stamped("base_footprint", "laser", 0.0, Pose2D(0.1, 0.0, 0.0)), "test", true);
     if (with_odom)
       for (int i = 0; i <= 400; ++i)
-        tf.setTransform(stamped("odom", "base_footprint", kT0 + 0.05 * i, truth(0.05 * i)), "test");
+        tf.setTransform(stamped("odom", "base_footprint", kT0 + 0.05 * i,
+                                Pose2D(odom_scale * speed * 0.05 * i, 0.0, 0.0)),
+                        "test");
   }
   Pose2D truth(double t) const { return Pose2D(speed * t, 0.0, 0.0); }
   sensor_msgs::LaserScan scanAt(double t) const {
@@ -288,4 +291,38 @@ TEST(ScanProcessor, TheClockGoingBackStartsOver) {
   EXPECT_EQ(proc.process(d.scanAt(0.0), d.tf), ScanProcessor::Outcome::kTimeJump);
   EXPECT_EQ(proc.filter().scanCount(), 1u);
   EXPECT_EQ(proc.mapper().trajectory().size(), 1u);
+}
+
+// Issue 16: live, the scans the travel gate skips are tracked as they come, so
+// that map->odom follows every scan; offline they wait for the next update. The
+// trajectory is the same either way.
+TEST(ScanProcessor, LiveTracksEveryScanAndMatchesOffline) {
+  Drive d(true, 0.8);  // odometry counts 80 % of the travel: tracking must correct it
+  NodeParams params = testParams();
+  params.slam.track_skipped_scans = true;
+  ScanProcessor live(params, ScanProcessor::Mode::kLive);
+  ScanProcessor offline(params, ScanProcessor::Mode::kOffline);
+  int moved_live = 0, moved_offline = 0;
+  for (int i = 0; i < 40; ++i) {
+    const Pose2D live_before = live.mapToOdom(), offline_before = offline.mapToOdom();
+    const auto outcome = live.process(d.scanAt(kDt * i), d.tf);
+    ASSERT_EQ(outcome, offline.process(d.scanAt(kDt * i), d.tf)) << "scan " << i;
+    if (outcome != ScanProcessor::Outcome::kSkipped)
+      continue;
+    moved_live += std::abs(live.mapToOdom().x - live_before.x) > 1e-4;
+    moved_offline += std::abs(offline.mapToOdom().x - offline_before.x) > 1e-4;
+  }
+  EXPECT_GT(moved_live, 10) << "live map->odom stood still between updates";
+  EXPECT_EQ(moved_offline, 0);
+  // Live map->odom takes odometry's 0.8 to the truth: at the last scan, on the
+  // true pose within a few centimetres.
+  const double t = kDt * 39;
+  EXPECT_NEAR(live.mapToOdom().compose(Pose2D(0.8 * d.speed * t, 0.0, 0.0)).x, d.speed * t, 0.05);
+  const auto a = live.mapper().trajectory(), b = offline.mapper().trajectory();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_DOUBLE_EQ(a[i].pose.x, b[i].pose.x) << "scan " << i;
+    EXPECT_DOUBLE_EQ(a[i].pose.y, b[i].pose.y) << "scan " << i;
+    EXPECT_DOUBLE_EQ(a[i].pose.theta, b[i].pose.theta) << "scan " << i;
+  }
 }
