@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <package format="3">
   <name>minor</name>
-  <version>0.1.0</version>
+  <version>0.2.0</version>
   <description>
     PF-TinySLAM: 2D laser SLAM for small robots. A particle filter laid over TinySLAM's
     random-mutation hill climbing, with per-particle copy-on-write occupancy grids; a ROS node,

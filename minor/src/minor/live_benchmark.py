@@ -49,6 +49,9 @@ DROP_KEYS = (
 LATENCY_KEYS = (("p50", "stamp to tf latency p50 (s)"), ("p90", "stamp to tf latency p90 (s)"),
                 ("p99", "stamp to tf latency p99 (s)"), ("max", "stamp to tf latency max (s)"))
 MAP_KEYS = (("p50", "map update time p50 (s)"), ("max", "map update time max (s)"))
+MAP_LAST_KEY = "map update time last (s)"
+# Stages of a play in which the map-update time is taken: about 10 %, 50 % and 100 %.
+MAP_STAGES = ((0.05, 0.15), (0.45, 0.55), (0.90, 1.0))
 
 
 class BenchmarkError(RuntimeError):
@@ -187,27 +190,46 @@ class Diagnostics:
         self.lock = threading.Lock()
         self.latest = None
         self.maxima = {}
+        self.timeline = []  # (wall time, last map-update time in s)
         self.sub = rospy.Subscriber("/diagnostics", DiagnosticArray, self._on, queue_size=10)
 
     def _on(self, msg):
+        # The node's statuses ("PF-TinySLAM", "PF-TinySLAM loop closure"), merged:
+        # their keys differ.
+        values = {}
         for status in msg.status:
             if "PF-TinySLAM" not in status.name:
                 continue
-            values = {}
             for kv in status.values:
                 try:
                     values[kv.key] = float(kv.value)
                 except ValueError:
                     values[kv.key] = kv.value
+        if "scans received" in values:
             with self.lock:
                 self.latest = values
+                last = values.get(MAP_LAST_KEY)
+                if isinstance(last, float):
+                    self.timeline.append((time.time(), last))
                 for k, v in values.items():
                     if isinstance(v, float):
                         self.maxima[k] = max(v, self.maxima.get(k, v))
 
     def reset(self):
         with self.lock:
-            self.latest, self.maxima = None, {}
+            self.latest, self.maxima, self.timeline = None, {}, []
+
+    def map_update_profile(self, start, wall, stages=MAP_STAGES):
+        """The median of the last map-update times reported in each stage of a play
+        that began at wall time `start` and lasted `wall` s, stages as (from, to)
+        shares of the play: is the render as fast at the end as at the start?"""
+        with self.lock:
+            timeline = list(self.timeline)
+        out = []
+        for lo, hi in stages:
+            v = [x for t, x in timeline if start + lo * wall <= t <= start + hi * wall]
+            out.append(float(np.median(v)) if v else float("nan"))
+        return out
 
     def get(self):
         with self.lock:
@@ -328,12 +350,14 @@ class LiveRun:
             map_message = self._call("/%s/save_map" % NODE_NAME)
             cpu = cpu_seconds(node.pid)
             latest, maxima = self.diag.get()
+            profile = self.diag.map_update_profile(start, play_wall)
         finally:
             stop(play)
             stop(node)
             self.node_log.close()
             play_log.close()
         return {"cpu": cpu, "diagnostics": latest, "maxima": maxima, "play_wall": play_wall,
+                "map_update_profile": profile,
                 "trajectory": os.path.join(self.out_dir, "map_trajectory.csv"),
                 "messages": [traj_message, map_message]}
 
@@ -343,6 +367,32 @@ def bag_duration(bag_path, scan_topic="/scan"):
     import rosbag
     with rosbag.Bag(bag_path) as bag:
         return bag.get_end_time() - bag.get_start_time(), bag.get_message_count(scan_topic)
+
+
+def repeat_bag(src, dst, times, topics=BAG_TOPICS, gap=1.0):
+    """`src` played `times` times in a row into `dst`: each copy's stamps (record
+    time, headers, every tf) shifted to start `gap` s after the last one ended, so
+    that time never goes back; /tf_static once. A long run out of a short log (the
+    robot's odometry jumps back at each seam, which the node absorbs)."""
+    import rosbag
+    import rospy
+    with rosbag.Bag(src) as bag:
+        period = bag.get_end_time() - bag.get_start_time() + gap
+        with rosbag.Bag(dst, "w") as out:
+            for k in range(times):
+                shift = rospy.Duration.from_sec(k * period)
+                for topic, msg, t in bag.read_messages(topics=list(topics)):
+                    if topic == "/tf_static":
+                        if k == 0:
+                            out.write(topic, msg, t)
+                        continue
+                    if hasattr(msg, "transforms"):
+                        for tr in msg.transforms:
+                            tr.header.stamp += shift
+                    elif hasattr(msg, "header"):
+                        msg.header.stamp += shift
+                    out.write(topic, msg, t + shift)
+    return dst
 
 
 def run_offline(offline_bin, bag, relations, out_dir, params, overrides):
@@ -390,6 +440,11 @@ def format_report(name, rate, live, live_scores, offline, comparison):
     lines.append("  map update time (s, last 200)  p50 %.4f, max %.4f; max over the run %.4f"
                  % (d.get(MAP_KEYS[0][1], float("nan")), d.get(MAP_KEYS[1][1], float("nan")),
                     m.get(MAP_KEYS[1][1], float("nan"))))
+    prof = live.get("map_update_profile")
+    if prof:
+        lines.append("  map update time over the play (s, median of the last update's time)  "
+                     "at 10 %% %.4f, at 50 %% %.4f, at 100 %% %.4f (100 %% / 10 %%: %.2f)"
+                     % (tuple(prof) + (prof[2] / prof[0] if prof[0] > 0 else float("nan"),)))
     ratio = live["cpu"] / offline["cpu"] if offline["cpu"] > 0 else float("nan")
     lines.append("  CPU              live node %.1f s, slam_offline %.1f s, ratio %.2f"
                  % (live["cpu"], offline["cpu"], ratio))

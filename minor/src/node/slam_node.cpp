@@ -437,7 +437,8 @@ void SlamNode::onMapTimer(const ros::WallTimerEvent&) {
     // Alone: diagnose() takes state_mutex_ before this one, publishTrajectory()
     // takes state_mutex_, so holding this over it deadlocks the two.
     std::lock_guard<std::mutex> lock(render_stats_mutex_);
-    map_update_times_.add((ros::WallTime::now() - start).toSec());
+    map_update_last_ = (ros::WallTime::now() - start).toSec();
+    map_update_times_.add(map_update_last_);
   }
   // Latched, and sent whether or not anyone listens now: late subscribers get it.
   publishTrajectory();
@@ -664,6 +665,7 @@ void SlamNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     std::lock_guard<std::mutex> render(render_stats_mutex_);
     stat.add("map update time p50 (s)", map_update_times_.quantile(0.5));
     stat.add("map update time max (s)", map_update_times_.quantile(1.0));
+    stat.add("map update time last (s)", map_update_last_);
   }
   stat.add("map tiles (all particles)", tiles);
   stat.add("map memory upper bound (MB)", tiles * sizeof(Tile) / 1e6);

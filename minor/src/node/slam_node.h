@@ -85,6 +85,7 @@ class SlamNode {
   std::vector<Pose2D> graph_nodes_;  // the poses of the last sync, for the graph markers
   std::mutex render_stats_mutex_;    // map_update_times_, read by diagnostics
   LatencyWindow map_update_times_{200};
+  double map_update_last_ = 0.0;  // s, the latest map update's
 
   // Each queue has its own spinner thread (the main one is ros::spin's).
   ros::CallbackQueue receive_queue_, render_queue_;

@@ -67,22 +67,57 @@ def test_benchmark_live_on_a_tiny_bag(tmp_path):
     out = tmp_path / "out"
     res = subprocess.run([sys.executable, SCRIPT, "--bag", bag, "--rate", "2", "--seed", "3",
                           "--params", os.path.join(PKG, "config", "slam.yaml"),
-                          "--loop-closure", "false", "--node", NODE, "--offline", SLAM_OFFLINE,
+                          "--node", NODE, "--offline", SLAM_OFFLINE,
                           "--out", str(out)],
                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                          universal_newlines=True, timeout=600)
     assert res.returncode == 0, res.stdout
     text = res.stdout
+    # Loop closure on (slam.yaml): its own /diagnostics status comes beside the
+    # main one, and the scan counts must still be read from the main one.
     for label in ("live error", "offline error", "difference", "drops by cause",
-                  "stamp-to-tf latency", "map update time", "CPU", "trajectories"):
+                  "stamp-to-tf latency", "map update time", "map update time over the play",
+                  "CPU", "trajectories"):
         assert label in text, "no '%s' line:\n%s" % (label, text)
     assert "base frame base_footprint" in text   # the scan frame's parent in the bag
     m = re.search(r"scans +(\d+) received of (\d+) in the bag", text)
     assert m and int(m.group(1)) == n and int(m.group(2)) == n, text
-    live_csv = out / "room_loop_false" / "live_r2" / "map_trajectory.csv"
-    offline_csv = out / "room_loop_false" / "offline" / "trajectory.csv"
+    live_csv = out / "room" / "live_r2" / "map_trajectory.csv"
+    offline_csv = out / "room" / "offline" / "trajectory.csv"
     assert live_csv.is_file() and offline_csv.is_file()
-    assert (out / "room_loop_false" / "live_r2" / "map.yaml").is_file()
+    assert (out / "room" / "live_r2" / "map.yaml").is_file()
     err = re.search(r"live error +([0-9.]+) ", text)
     assert err and float(err.group(1)) < 0.1, text
     assert re.search(r"^\| room \| 2 \| ", text, re.M), text
+
+
+def test_repeat_bag_plays_the_log_again_later(tmp_path):
+    try:
+        import make_test_bag
+        import rosbag
+    except ImportError as e:
+        pytest.skip("cannot make the test bag: %s" % e)
+    from minor.live_benchmark import repeat_bag
+    src = str(tmp_path / "room.bag")
+    make_test_bag.write_bag(src, duration=3.0, seed=1)
+    dst = repeat_bag(src, str(tmp_path / "room_x3.bag"), 3, gap=1.0)
+    with rosbag.Bag(src) as a:
+        start, end = a.get_start_time(), a.get_end_time()
+        counts = {t: a.get_message_count(t) for t in ("/scan", "/tf", "/tf_static")}
+        first_scan = next(m for _, m, _ in a.read_messages(topics=["/scan"]))
+    period = end - start + 1.0
+    with rosbag.Bag(dst) as b:
+        assert b.get_message_count("/scan") == 3 * counts["/scan"]
+        assert b.get_message_count("/tf") == 3 * counts["/tf"]
+        assert b.get_message_count("/tf_static") == counts["/tf_static"]
+        assert math.isclose(b.get_end_time(), end + 2 * period, abs_tol=1e-6)
+        scans = [(m, t) for _, m, t in b.read_messages(topics=["/scan"])]
+        stamps = [m.header.stamp.to_sec() for m, _ in scans]
+        assert all(x < y for x, y in zip(stamps, stamps[1:])), "time goes back at a seam"
+        third = scans[2 * counts["/scan"]][0]
+        assert math.isclose(third.header.stamp.to_sec(),
+                            first_scan.header.stamp.to_sec() + 2 * period, abs_tol=1e-6)
+        assert list(third.ranges) == list(first_scan.ranges)
+        for _, m, t in b.read_messages(topics=["/tf"]):
+            for tr in m.transforms:  # every transform moved with its message
+                assert abs(tr.header.stamp.to_sec() - t.to_sec()) < 0.5
