@@ -22,7 +22,8 @@ class MapRenderer {
     size_t removed = 0;  // casts taken back (moved or no longer in the history)
   };
   /// Makes the render show `scans` (the best history, oldest first): a scan that
-  /// is already cast from the same pose stays as it is, any other is (re-)cast.
+  /// is already cast from the same pose, or one whose points would move by less
+  /// than a quarter of a cell, stays as it is; any other is (re-)cast.
   SyncStats sync(const std::vector<PosedScan>& scans);
 
   const RenderGrid& grid() const { return grid_; }
@@ -44,6 +45,7 @@ class MapRenderer {
 
   RenderGrid grid_;
   std::vector<PosedScan> cast_;
+  std::vector<float> reach_;  // per cast scan: its farthest point from the base (m)
   DenseMap image_;
   int image_x0_ = 0, image_y0_ = 0;  // the cell at image_'s (0, 0)
 };

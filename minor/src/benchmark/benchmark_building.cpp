@@ -5,7 +5,7 @@
 // the best history and the OccupancyGrid's cells updated). Prints peak RSS, the
 // map-update time and scans/s at 10 %, 50 % and 100 % of the run.
 //
-//   benchmark_building [SCANS] [PARTICLES]      (defaults 5200, 12)
+//   benchmark_building [SCANS] [PARTICLES] [noloop]   (defaults 5200, 12, loop closure on)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -123,6 +123,7 @@ int main(int argc, char** argv) {
   using namespace minor;
   const size_t n = argc > 1 ? static_cast<size_t>(std::atol(argv[1])) : 5200;
   const int particles = argc > 2 ? std::atoi(argv[2]) : 12;
+  const bool loop_closure = !(argc > 3 && std::string(argv[3]) == "noloop");
 
   SyntheticWorld world;
   Rng layout(5);
@@ -148,6 +149,7 @@ int main(int argc, char** argv) {
   o.threads = 0;
   o.scan.match_point_spacing = 0.05;
   o.scan.no_return_clear_range = 2.0;
+  o.loop.enabled = loop_closure;
   Mapper mapper(o);
   MapRenderer renderer(o.resolution, RenderOptions());
 
@@ -155,6 +157,7 @@ int main(int argc, char** argv) {
   int mark = 0;
   Window w;
   double next_map = kMapInterval;
+  size_t total_cast = 0;  // scans cast by the renderer, new and moved
   const auto t0 = std::chrono::steady_clock::now();
   auto last = t0;
   std::printf(
@@ -170,7 +173,7 @@ int main(int argc, char** argv) {
     if (stamp >= next_map) {
       next_map += kMapInterval;
       const auto m0 = std::chrono::steady_clock::now();
-      renderer.sync(mapper.filter().bestScans());
+      total_cast += renderer.sync(mapper.filter().bestScans()).cast;
       renderer.image();  // the node lends this to the message: nothing else is copied
       w.map_update_s +=
           std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
@@ -224,5 +227,14 @@ int main(int argc, char** argv) {
       image.occupancy.size() / 1e6, tiles, particles, distinct.size(),
       distinct.size() * sizeof(Tile) / 1e6,
       std::hypot(est_end.x - truth_end.x, est_end.y - truth_end.y));
+  std::printf("render: %zu casts for %zu filter updates\n", total_cast,
+              mapper.filter().scanCount());
+  const LoopStats ls = mapper.loopStats();
+  if (loop_closure)
+    std::printf(
+        "loop closure: %zu searches, %zu candidates, %zu accepted (%zu partial), %zu "
+        "optimisations, %zu filter corrections, %zu submaps built\n",
+        ls.searches, ls.candidates, ls.accepted, ls.partial, ls.optimizations, ls.corrections,
+        ls.submaps_built);
   return 0;
 }

@@ -1,13 +1,35 @@
 #include "minor/map_renderer.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace minor {
 
 namespace {
 
-bool samePose(const Pose2D& a, const Pose2D& b) {
-  return a.x == b.x && a.y == b.y && a.theta == b.theta;
+// How far a scan's farthest point may have moved, in cells, before it is re-cast.
+// An optimisation moves every pose a little; re-casting the whole history for
+// sub-millimetre moves made each map update after one cost as much as all the
+// scans, and the updates grew with the run. A quarter of a cell is not visible.
+constexpr double kRecastTolerance = 0.25;
+
+// The farthest a point of the scan lies from the base (m): how far it moves per
+// radian the pose turns.
+float reachOf(const CompactScan& scan) {
+  float r2 = scan.origin_x * scan.origin_x + scan.origin_y * scan.origin_y;
+  for (const std::vector<float>* v : {&scan.hits, &scan.clears})
+    for (size_t i = 0; i + 1 < v->size(); i += 2)
+      r2 = std::max(r2, (*v)[i] * (*v)[i] + (*v)[i + 1] * (*v)[i + 1]);
+  return std::sqrt(r2);
+}
+
+// True when no point of a scan of `reach` moves by more than `tolerance` (m)
+// from pose `a` to pose `b`.
+bool closeEnough(const Pose2D& a, const Pose2D& b, float reach, double tolerance) {
+  if (a.x == b.x && a.y == b.y && a.theta == b.theta)
+    return true;
+  return std::hypot(a.x - b.x, a.y - b.y) + reach * std::abs(normalizeAngle(a.theta - b.theta)) <=
+         tolerance;
 }
 
 }  // namespace
@@ -24,19 +46,29 @@ MapRenderer::SyncStats MapRenderer::sync(const std::vector<PosedScan>& scans) {
     clear();
     return stats;
   }
-  // Histories grow at the end and share their past: compare scan by scan.
+  // Histories grow at the end and share their past: compare scan by scan. A scan
+  // that moved less than the tolerance stays cast from where it was cast (so that
+  // small moves never add up unseen).
+  const double tolerance = kRecastTolerance * grid_.resolution();
+  std::vector<PosedScan> next = scans;
+  std::vector<float> reach(scans.size(), 0.0f);
   const size_t common = std::min(scans.size(), cast_.size());
   for (size_t i = 0; i < common; ++i) {
     const PosedScan& was = cast_[i];
     const PosedScan& now = scans[i];
-    if (was.scan == now.scan && samePose(was.pose, now.pose))
+    if (was.scan == now.scan &&
+        (!now.scan || closeEnough(was.pose, now.pose, reach_[i], tolerance))) {
+      next[i].pose = was.pose;
+      reach[i] = reach_[i];
       continue;
+    }
     if (was.scan) {
       grid_.remove(was.pose, *was.scan);
       ++stats.removed;
     }
     if (now.scan) {
       grid_.add(now.pose, *now.scan);
+      reach[i] = reachOf(*now.scan);
       ++stats.cast;
     }
   }
@@ -48,9 +80,11 @@ MapRenderer::SyncStats MapRenderer::sync(const std::vector<PosedScan>& scans) {
   for (size_t i = common; i < scans.size(); ++i)
     if (scans[i].scan) {
       grid_.add(scans[i].pose, *scans[i].scan);
+      reach[i] = reachOf(*scans[i].scan);
       ++stats.cast;
     }
-  cast_ = scans;
+  cast_ = std::move(next);
+  reach_ = std::move(reach);
   return stats;
 }
 
@@ -133,6 +167,7 @@ size_t MapRenderer::bytes() const {
 void MapRenderer::clear() {
   grid_.clear();
   cast_.clear();
+  reach_.clear();
   image_ = DenseMap();
   image_.resolution = grid_.resolution();
   image_x0_ = image_y0_ = 0;

@@ -227,6 +227,42 @@ TEST(MapRenderer, MovedScansAreReCastAndOnlyThey) {
   expectSameMap(materialize(occupancyRows(r.grid())), renderMap(shorter, 0.05), "file rows");
 }
 
+// An optimisation nudges every pose: a scan whose farthest point would move by
+// less than a quarter of a cell stays cast where it was, and nudges never add up
+// unseen (they are measured from where the scan was cast).
+TEST(MapRenderer, ScansNudgedByLessThanAQuarterCellAreNotReCast) {
+  const auto before = run(5, 40);
+  MapRenderer r(0.05, RenderOptions());
+  r.sync(before);
+  // 3 mm and 0.0001 rad: at the scans' 8 m reach, under a quarter of 0.05 m.
+  std::vector<PosedScan> nudged = before;
+  for (auto& s : nudged)
+    s.pose = Pose2D(s.pose.x + 0.003, s.pose.y, s.pose.theta + 0.0001);
+  MapRenderer::SyncStats s = r.sync(nudged);
+  EXPECT_EQ(s.cast, 0u);
+  EXPECT_EQ(s.removed, 0u);
+  EXPECT_EQ(r.cast()[7].pose.x, before[7].pose.x);  // still cast from where it was
+  // Four more nudges the same way: the fourth takes them past the tolerance.
+  size_t recast = 0;
+  for (int k = 2; k <= 5; ++k) {
+    for (size_t i = 0; i < nudged.size(); ++i)
+      nudged[i].pose =
+          Pose2D(before[i].pose.x + 0.003 * k, before[i].pose.y, before[i].pose.theta + 0.0001 * k);
+    s = r.sync(nudged);
+    recast += s.cast;
+    if (k < 4) {
+      EXPECT_EQ(s.cast, 0u) << k;
+    }
+  }
+  EXPECT_EQ(recast, before.size());
+  // A turn that moves an 8 m point by 2 cm is re-cast although the base moved by 0.
+  std::vector<PosedScan> turned = nudged;
+  turned[3].pose.theta += 0.0025;
+  s = r.sync(turned);
+  EXPECT_EQ(s.cast, 1u);
+  EXPECT_EQ(denseOccupancy(r.grid()).occupancy, renderMap(r.cast(), 0.05).occupancy);
+}
+
 TEST(MapRenderer, AnEmptyHistoryEmptiesTheImage) {
   MapRenderer r(0.05, RenderOptions());
   r.sync(run(4, 30));
