@@ -93,6 +93,11 @@ struct LoopStats {
   double max_residual = 0.0;     // of the enabled closures after the last optimisation
   double last_correction = 0.0;  // m, of the newest pose
   bool disagree = false;         // closures were dropped for disagreeing with the rest
+
+  /// Adds a later search's (or optimisation's) figures to these: counts add up,
+  /// the residual and the disagreement are the latest optimisation's, the
+  /// correction the latest correction's. A new field belongs here too.
+  void accumulate(const LoopStats& later);
 };
 
 class LoopCloser {

@@ -14,27 +14,6 @@ namespace {
 // this many standard deviations.
 constexpr double kInformative = 2.0;
 
-void add(LoopStats* total, const LoopStats& s) {
-  total->searches += s.searches;
-  total->candidates += s.candidates;
-  total->accepted += s.accepted;
-  total->rejected_score += s.rejected_score;
-  total->rejected_edge += s.rejected_edge;
-  total->rejected_disagree += s.rejected_disagree;
-  total->rejected_overlap += s.rejected_overlap;
-  total->rejected_ambiguous += s.rejected_ambiguous;
-  total->rejected_residual += s.rejected_residual;
-  total->optimizations += s.optimizations;
-  total->submaps_built += s.submaps_built;
-  total->corrections += s.corrections;
-  if (s.optimizations > 0) {
-    total->max_residual = s.max_residual;
-    total->disagree = s.disagree;
-  }
-  if (s.corrections > 0)
-    total->last_correction = s.last_correction;
-}
-
 }  // namespace
 
 LoopBackEnd::LoopBackEnd(const SlamOptions& options, bool wait)
@@ -142,7 +121,7 @@ bool LoopBackEnd::apply(const Outcome& out, ParticleFilter* filter) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     closures_ = out.closures;
-    add(&stats_, out.stats);
+    stats_.accumulate(out.stats);
     if (out.optimized && !out.correct)
       optimized_ = out.poses;  // the global view, over the filter's own history
   }

@@ -456,4 +456,26 @@ bool LoopCloser::optimize(const std::vector<LoopNode>& nodes, std::vector<LoopCl
   return true;
 }
 
+void LoopStats::accumulate(const LoopStats& s) {
+  searches += s.searches;
+  candidates += s.candidates;
+  accepted += s.accepted;
+  rejected_score += s.rejected_score;
+  rejected_edge += s.rejected_edge;
+  rejected_overlap += s.rejected_overlap;
+  rejected_ambiguous += s.rejected_ambiguous;
+  rejected_disagree += s.rejected_disagree;
+  rejected_residual += s.rejected_residual;
+  partial += s.partial;
+  optimizations += s.optimizations;
+  corrections += s.corrections;
+  submaps_built += s.submaps_built;
+  if (s.optimizations > 0) {
+    max_residual = s.max_residual;
+    disagree = s.disagree;
+  }
+  if (s.corrections > 0)
+    last_correction = s.last_correction;
+}
+
 }  // namespace minor

@@ -320,3 +320,41 @@ TEST(LoopCloser, TwoIdenticalRoomsAreNeverClosedOntoEachOther) {
   EXPECT_EQ(across, 0u);
   EXPECT_GE(within, 1u) << "no closure at all: the search itself is not working";
 }
+
+// The back end adds up each search's figures into what /diagnostics and the
+// summary report: every counter, partial closures too (they were left out once,
+// and the summary said 0 however many were found).
+TEST(LoopStats, AccumulateAddsEveryCounterAndKeepsTheLatestResidual) {
+  LoopStats a, b;
+  size_t* fields_a[] = {
+      &a.searches,          &a.candidates,       &a.accepted,           &a.rejected_score,
+      &a.rejected_edge,     &a.rejected_overlap, &a.rejected_ambiguous, &a.rejected_disagree,
+      &a.rejected_residual, &a.partial,          &a.optimizations,      &a.corrections,
+      &a.submaps_built};
+  size_t* fields_b[] = {
+      &b.searches,          &b.candidates,       &b.accepted,           &b.rejected_score,
+      &b.rejected_edge,     &b.rejected_overlap, &b.rejected_ambiguous, &b.rejected_disagree,
+      &b.rejected_residual, &b.partial,          &b.optimizations,      &b.corrections,
+      &b.submaps_built};
+  for (size_t i = 0; i < 13; ++i) {
+    *fields_a[i] = i + 1;
+    *fields_b[i] = 100 * (i + 1);
+  }
+  a.max_residual = 1.5;
+  b.max_residual = 0.5;
+  b.disagree = true;
+  b.last_correction = 0.3;
+  a.accumulate(b);
+  for (size_t i = 0; i < 13; ++i)
+    EXPECT_EQ(*fields_a[i], 101 * (i + 1)) << "field " << i;
+  EXPECT_DOUBLE_EQ(a.max_residual, 0.5);  // b optimised: its residual is the latest
+  EXPECT_TRUE(a.disagree);
+  EXPECT_DOUBLE_EQ(a.last_correction, 0.3);
+  // A search that did not optimise leaves the residual as it was.
+  LoopStats search_only;
+  search_only.searches = 1;
+  a.accumulate(search_only);
+  EXPECT_DOUBLE_EQ(a.max_residual, 0.5);
+  EXPECT_TRUE(a.disagree);
+  EXPECT_EQ(a.searches, 102u);
+}
