@@ -12,28 +12,22 @@ OFFLINE="$WS/devel/lib/minor/slam_offline"
   echo "# checks that it, the code and the README agree)."
   "$OFFLINE" --print-params
 } > "$ROOT/minor/config/slam.yaml"
-table=$("$OFFLINE" --print-params-markdown)
-/usr/bin/python3 - "$ROOT/README.md" "$table" <<'PY'
+# Replaces the README's <!-- NAME:begin --> ... <!-- NAME:end --> block with a table.
+replace_block() {  # NAME HEADER-ROW TABLE
+  /usr/bin/python3 - "$ROOT/README.md" "$1" "$2" "$3" <<'PY'
 import re, sys
-path, table = sys.argv[1], sys.argv[2]
+path, name, header, table = sys.argv[1:5]
 text = open(path).read()
-head = "| name | type | default | unit | range | meaning |\n|---|---|---|---|---|---|\n"
-new = "<!-- params:begin -->\n" + head + table.strip() + "\n<!-- params:end -->"
-text, n = re.subn(r"<!-- params:begin -->.*?<!-- params:end -->", new, text, flags=re.S)
+cols = header.count("|") - 1
+head = header + "\n" + "|---" * cols + "|\n"
+new = "<!-- %s:begin -->\n" % name + head + table.strip() + "\n<!-- %s:end -->" % name
+text, n = re.subn(r"<!-- %s:begin -->.*?<!-- %s:end -->" % (name, name), new, text, flags=re.S)
 if n != 1:
-    sys.exit("README.md has no params:begin/params:end block")
+    sys.exit("README.md has no %s:begin/%s:end block" % (name, name))
 open(path, "w").write(text)
 PY
-gmapping=$("$OFFLINE" --print-gmapping-markdown)
-/usr/bin/python3 - "$ROOT/README.md" "$gmapping" <<'PY'
-import re, sys
-path, table = sys.argv[1], sys.argv[2]
-text = open(path).read()
-head = "| GMapping | minor | note |\n|---|---|---|\n"
-new = "<!-- gmapping:begin -->\n" + head + table.strip() + "\n<!-- gmapping:end -->"
-text, n = re.subn(r"<!-- gmapping:begin -->.*?<!-- gmapping:end -->", new, text, flags=re.S)
-if n != 1:
-    sys.exit("README.md has no gmapping:begin/gmapping:end block")
-open(path, "w").write(text)
-PY
+}
+replace_block params "| name | type | default | unit | range | meaning |" \
+  "$("$OFFLINE" --print-params-markdown)"
+replace_block gmapping "| GMapping | minor | note |" "$("$OFFLINE" --print-gmapping-markdown)"
 msg "regenerated minor/config/slam.yaml and the README parameter and GMapping tables"
