@@ -150,7 +150,8 @@ int main(int argc, char** argv) {
   o.scan.match_point_spacing = 0.05;
   o.scan.no_return_clear_range = 2.0;
   o.loop.enabled = loop_closure;
-  Mapper mapper(o);
+  Mapper mapper(
+      o, /*live=*/true);  // as the node: gated scans tracked at once, no waiting on the back end
   MapRenderer renderer(o.resolution, RenderOptions());
 
   const size_t marks[3] = {run.scans.size() / 10, run.scans.size() / 2, run.scans.size()};
@@ -167,8 +168,7 @@ int main(int argc, char** argv) {
     const double stamp = kScanPeriod * i;
     ScanInput in{stamp, {}, run.odom[i]};
     convertScan(run.scans[i], LaserMount(), o.scan, &in.points);
-    if (mapper.addScan(std::move(in)) == Mapper::Outcome::kGated)
-      mapper.flushTracking();  // live, each gated scan is placed at once
+    mapper.addScan(std::move(in));
     ++w.scans;
     if (stamp >= next_map) {
       next_map += kMapInterval;
@@ -233,8 +233,9 @@ int main(int argc, char** argv) {
   if (loop_closure)
     std::printf(
         "loop closure: %zu searches, %zu candidates, %zu accepted (%zu partial), %zu "
-        "optimisations, %zu filter corrections, %zu submaps built\n",
+        "optimisations, %zu filter corrections, %zu submaps built, %zu results later than "
+        "loop_apply_delay\n",
         ls.searches, ls.candidates, ls.accepted, ls.partial, ls.optimizations, ls.corrections,
-        ls.submaps_built);
+        ls.submaps_built, mapper.loopLate());
   return 0;
 }
