@@ -59,10 +59,15 @@ class EndToEnd(unittest.TestCase):
         path = os.path.join(self.out_dir, "scores.json")
         deadline = time.time() + self.timeout
         while time.time() < deadline and not rospy.is_shutdown():
-            if os.path.exists(path) and os.path.getmtime(path) >= self.started - 5:
-                time.sleep(0.5)  # the report is written right after
-                with open(path) as f:
-                    return json.load(f)
+            # Only this run's scores: a file left by the run before (this test run
+            # twice in a row) is removed by the recorder as this run starts.
+            try:
+                if os.path.getmtime(path) > self.started:
+                    time.sleep(0.5)  # the report is written right after
+                    with open(path) as f:
+                        return json.load(f)
+            except (OSError, ValueError):
+                pass  # not there yet, gone, or half written: look again
             time.sleep(0.5)
         self.fail("no scores in %s after %.0f s: the run did not finish" % (path, self.timeout))
 
