@@ -41,6 +41,16 @@ fi
 
 summary=$(catkin_test_results --all "$RESULTS" 2>&1); results_status=$?
 echo "$summary" | grep -v "^Skipping" | tail -25
+# The tail above can hide a failing file that sorts early; name every one, with its message.
+failing=$(echo "$summary" | grep -E "^[^ ]+\.xml: .*(errors|failures)" | grep -vE " 0 errors, 0 failures")
+if [ -n "$failing" ]; then
+  echo "--- failing result files ---"
+  echo "$failing"
+  for f in $(echo "$failing" | cut -d: -f1); do
+    echo "--- $f ---"
+    grep -A25 -E "<(failure|error)" "$RESULTS/$f" | head -60
+  done
+fi
 line=$(echo "$summary" | grep -E "^Summary:" | tail -1)
 total=$(echo "$line" | sed -nE 's/.*Summary: ([0-9]+) tests.*/\1/p')
 errors=$(echo "$line" | sed -nE 's/.* ([0-9]+) errors.*/\1/p')
