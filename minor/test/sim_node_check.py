@@ -53,6 +53,21 @@ class SimNodeCheck(unittest.TestCase):
         self.assertGreater(len(echoes), 0.8 * 360)    # a 5 m x 4 m room: walls everywhere
         self.assertGreater(scan.header.stamp.to_sec(), 0.0)
 
+    def test_2b_scan_period(self):
+        # 5 Hz in sim time: consecutive scans are stamped one scan_time apart,
+        # however fast the machine runs the simulation. Counted, not timed.
+        stamps = []
+        sub = rospy.Subscriber("scan", LaserScan,
+                               lambda m: stamps.append(m.header.stamp.to_sec()), queue_size=100)
+        deadline = time.time() + WAIT
+        while len(stamps) < 15 and time.time() < deadline:
+            time.sleep(0.05)
+        sub.unregister()
+        self.assertGreaterEqual(len(stamps), 15, "too few scans on /scan")
+        steps = [b - a for a, b in zip(stamps, stamps[1:15])]
+        for step in steps:
+            self.assertAlmostEqual(step, 0.2, places=3, msg="scan stamps %s" % steps)
+
     def test_3_odometry_and_ground_truth(self):
         odom = wait("odom", Odometry)
         self.assertEqual(odom.header.frame_id, "odom")

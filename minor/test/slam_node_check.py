@@ -125,6 +125,46 @@ class SlamNodeCheck(unittest.TestCase):
         self.assertEqual(self.map.snapshot()[0], n, "a map was published while paused")
         return grid
 
+    def test_0_one_pose_array_per_scan(self):
+        # Every scan updates the filter here (no travel gate): each PoseArray is
+        # stamped with a scan it was made from, no scan gives two, and the node
+        # keeps up with a 5 Hz laser. Counted over messages, not timed.
+        lock = threading.Lock()
+        scans, clouds = [], []
+
+        def keep(into):
+            def cb(msg):
+                with lock:
+                    into.append(msg.header.stamp.to_sec())
+            return cb
+        subs = [rospy.Subscriber("scan", LaserScan, keep(scans), queue_size=100),
+                rospy.Subscriber("particles", PoseArray, keep(clouds), queue_size=100)]
+        deadline = time.time() + WAIT
+        while time.time() < deadline:
+            with lock:
+                if len(clouds) >= 25:
+                    break
+            time.sleep(0.05)
+        for sub in subs:
+            sub.unregister()
+        with lock:
+            scans, clouds = list(scans), list(clouds)
+        self.assertGreaterEqual(len(clouds), 25, "too few PoseArrays on /particles")
+        self.assertTrue(scans, "no scan received")
+        # The two subscriptions connect at different moments: only the PoseArrays
+        # of scans this test saw too.
+        clouds = [t for t in clouds if t >= scans[0]]
+        self.assertGreaterEqual(len(clouds), 20)
+        seen = set(round(t, 6) for t in scans)
+        self.assertTrue(all(round(t, 6) in seen for t in clouds),
+                        "a PoseArray is stamped with no scan's stamp")
+        self.assertEqual(len(set(clouds)), len(clouds), "a scan gave two PoseArrays")
+        # The scans of the window the PoseArrays cover: most of them gave one.
+        covered = [t for t in scans if clouds[0] <= t <= clouds[-1]]
+        self.assertGreaterEqual(len(clouds), 0.8 * len(covered),
+                                "scans without a PoseArray: %d of %d" %
+                                (len(covered) - len(clouds), len(covered)))
+
     def test_1_particles_and_pose(self):
         self.assertEqual(rospy.get_param(NODE + "/particles"), PARTICLES)
         cloud = self.particles.wait_count(0)
