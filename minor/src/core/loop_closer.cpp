@@ -357,6 +357,15 @@ std::vector<LoopClosure> LoopCloser::search(const std::vector<LoopNode>& nodes, 
       rotated.col(0).setZero();
       rotated(0, 0) = kMinInformation;
       closure.information = basis * rotated * basis.transpose();
+      // Along its weak direction the match says nothing, and a corridor's chain of
+      // scan matches is weak that way too: even a floor of information there
+      // would pull the graph to an arbitrary point of the ridge. It is given the
+      // graph's own guess there instead.
+      const Eigen::Vector2d weak = plane.eigenvectors().col(0);
+      const Pose2D guess = nodes[static_cast<size_t>(anchor)].pose.between(node.pose);
+      const double off = weak.dot(Eigen::Vector2d(guess.x - m.pose.x, guess.y - m.pose.y));
+      closure.measurement.x += off * weak.x();
+      closure.measurement.y += off * weak.y();
       closure.partial = true;
       ++stats->partial;
     }
