@@ -40,7 +40,7 @@ map_share_distance: 150
 loop_closure: true
 loop_search_interval: 10
 loop_submap_size: 30
-loop_min_travel: 10
+loop_min_travel: 5
 loop_search_growth: 0.05
 loop_search_min_xy: 0.3
 loop_search_max_xy: 3

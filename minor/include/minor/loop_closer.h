@@ -28,7 +28,7 @@ struct LoopClosureOptions {
   int submap_size = 30;      // filter updates per submap
   /// Only submaps at least this far back along the path are searched: nearer
   /// ones the particle filter keeps consistent by itself.
-  double min_travel = 10.0;  // m
+  double min_travel = 5.0;  // m
   /// The search window's half-width grows with the path since the graph last tied
   /// the scan to the submap (through earlier closures, if any): by `growth_xy` per
   /// metre, between min_xy and max_xy; likewise the heading.
