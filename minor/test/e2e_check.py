@@ -32,15 +32,16 @@ class EndToEnd(unittest.TestCase):
         self.timeout = float(rospy.get_param("~timeout", 240.0))
         self.started = time.time()
         self.graph = None
-        topic = rospy.get_param("~graph_topic", "")
-        if topic:
-            self.graph_sub = rospy.Subscriber(topic, MarkerArray, self.on_graph, queue_size=1)
 
     def on_graph(self, msg):
         self.graph = msg
 
     def check_graph(self):
-        """The last graph received: its nodes, and the closure edges it draws."""
+        """The graph as saved: its nodes, and the closure edges it draws."""
+        # Subscribed only now: the latched graph is then the one ~save_map sent,
+        # after its last search, not one from before.
+        self.graph_sub = rospy.Subscriber(rospy.get_param("~graph_topic"), MarkerArray,
+                                          self.on_graph, queue_size=1)
         deadline = time.time() + 10
         while self.graph is None and time.time() < deadline:
             time.sleep(0.2)

@@ -341,6 +341,23 @@ class SlamNodeCheck(unittest.TestCase):
             self.assertIn(key, values)
             float(values[key])  # a number
 
+    def test_7_save_map_closes_loops_over_the_whole_run(self):
+        """~save_map writes what slam_offline would: one more search first."""
+        def searches_after(t):
+            def fresh(m):
+                return m.header.stamp > t and any(
+                    s.name.endswith("PF-TinySLAM loop closure") for s in m.status)
+            msg = self.diagnostics.wait_count(self.diagnostics.snapshot()[0], predicate=fresh)
+            self.assertIsNotNone(msg, "no loop-closure status on /diagnostics")
+            status = [s for s in msg.status if s.name.endswith("PF-TinySLAM loop closure")][0]
+            return int(float({kv.key: kv.value for kv in status.values}["searches"]))
+
+        self.assertTrue(self.pause(True).success)  # no search of the node's own meanwhile
+        self.assertTrue(self.save_map().success)   # applies any search in flight, and its own
+        before = searches_after(rospy.Time.now())
+        self.assertTrue(self.save_map().success)
+        self.assertEqual(searches_after(rospy.Time.now()), before + 1)
+
 
 if __name__ == "__main__":
     rostest.rosrun("minor", "slam_node_check", SlamNodeCheck, sys.argv)

@@ -47,8 +47,9 @@ class Mapper {
   /// Forgets everything: map, particles, trajectory, closures.
   void reset();
 
-  /// The end of a run: a last loop-closure search and optimisation of the whole
-  /// graph, applied (offline, before the trajectory and the map are written).
+  /// The end of a run, or a map about to be saved: a last loop-closure search and
+  /// an optimisation of the whole graph, awaited and applied, so that what is
+  /// written is what slam_offline writes. Mapping may go on afterwards.
   void finish();
 
   /// The best history with the poses the pose graph gives them: what the map

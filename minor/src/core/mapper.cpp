@@ -40,8 +40,15 @@ void Mapper::reset() {
 
 void Mapper::finish() {
   flushTracking();
-  if (loop_.finish(&filter_, information_) && last_update_raw_odom_)
-    map_to_odom_ = filter_.bestPose().compose(last_update_raw_odom_->inverse());
+  if (!filter_.initialized())
+    return;
+  const Pose2D before = filter_.bestPose();
+  if (!loop_.finish(&filter_, information_))
+    return;
+  // map->odom (which the tracked scans may have moved since the last update)
+  // moves with the correction of the newest update.
+  const Pose2D fix = filter_.bestPose().compose(before.inverse());
+  map_to_odom_ = fix.compose(map_to_odom_);
 }
 
 Mapper::Outcome Mapper::addScan(ScanInput scan) {

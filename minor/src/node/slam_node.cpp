@@ -453,9 +453,22 @@ bool SlamNode::saveMap(std::string* message) {
       *message = "no map yet: no scan has been processed";
       return false;
     }
+    // What is saved is what slam_offline would write: a last loop-closure search
+    // and an optimisation of the whole graph first. Scans wait meanwhile.
+    processor_.mapper().finish();
+    {
+      std::lock_guard<std::mutex> pose(pose_mutex_);
+      map_to_odom_ = processor_.mapToOdom();
+    }
+    map_changed_ = true;
     grid = processor_.filter().best().map;  // shares the tiles: no cells are copied
   }
   syncRender();
+  if (ros::ok()) {
+    // The optimised ones, latched before the caller hears the map is saved.
+    publishTrajectory();
+    publishGraph();
+  }
   std::vector<std::pair<double, double>> path;
   for (const PosedScan& s : renderer_.cast())
     path.emplace_back(s.pose.x, s.pose.y);

@@ -224,6 +224,20 @@ TEST(LoopCloser, AFeaturelessCorridorTiesOnlyAcrossIt) {
     EXPECT_GT(c.information(2, 2), 1.0 / (0.02 * 0.02));
   }
   EXPECT_EQ(stats.partial, found.size());
+
+  // Drift along the corridor (the graph has the scan 0.7 m further than it is)
+  // is not corrected by a closure that cannot see it, nor made worse: along the
+  // corridor the closure takes the graph's own guess; across it, the match.
+  nodes.back().pose = Pose2D(1.2, 0.04, 0.0);
+  LoopStats drift_stats;
+  const auto drifted = closer.search(nodes, static_cast<int>(nodes.size()) - 1, {}, &drift_stats);
+  ASSERT_FALSE(drifted.empty()) << drift_stats.rejected_score << " low, "
+                                << drift_stats.rejected_ambiguous << " ambiguous";
+  for (const LoopClosure& c : drifted) {
+    ASSERT_TRUE(c.partial);
+    EXPECT_NEAR(c.measurement.x, 4.2, 0.01);  // node 0 at x = -3
+    EXPECT_NEAR(c.measurement.y, 0.0, 0.03);
+  }
 }
 
 namespace {
@@ -247,9 +261,10 @@ SyntheticWorld twoRooms() {
 
 // Drives a loop around room A, along the corridor, and a loop around room B
 // (twice, so that B closes its own loop), feeding a Mapper; returns it.
-std::unique_ptr<Mapper> driveTwoRooms(const SlamOptions& o) {
+std::unique_ptr<Mapper> driveTwoRooms(const SlamOptions& o, bool live = false,
+                                      Pose2D* map_to_odom_before_finish = nullptr) {
   const SyntheticWorld w = twoRooms();
-  auto m = std::make_unique<Mapper>(o);
+  auto m = std::make_unique<Mapper>(o, live);
   Rng rng(9);
   Pose2D truth(1.5, 1.5, 0.0), odom;
   double stamp = 0.0;
@@ -281,6 +296,8 @@ std::unique_ptr<Mapper> driveTwoRooms(const SlamOptions& o) {
     if (ox == 0.0)
       goTo(17.5, 3.0);
   }
+  if (map_to_odom_before_finish)
+    *map_to_odom_before_finish = m->mapToOdom();
   m->finish();
   return m;
 }
@@ -319,6 +336,42 @@ TEST(LoopCloser, TwoIdenticalRoomsAreNeverClosedOntoEachOther) {
   count(*driveTwoRooms(o), &across, &within);
   EXPECT_EQ(across, 0u);
   EXPECT_GE(within, 1u) << "no closure at all: the search itself is not working";
+}
+
+// The live node's ~save_map finishes the run as slam_offline does: a last search
+// and an optimisation of the whole graph, awaited. With no search during the run
+// (so that nothing depends on when a live result came), the live and the offline
+// runs end on the same closures, trajectory and map->odom, and map->odom moved
+// with the correction.
+TEST(LoopBackEnd, SavingALiveMapClosesTheLoopAsOfflineDoes) {
+  SlamOptions o;
+  o.particles = 3;
+  o.threads = 2;
+  o.scan.match_point_spacing = 0.05;
+  o.scan.no_return_clear_range = 2.0;
+  o.loop.min_travel = 5.0;
+  o.loop.search_interval = 1000000;  // the final search only
+  Pose2D live_before;
+  const auto live = driveTwoRooms(o, true, &live_before);
+  const auto offline = driveTwoRooms(o, false);
+  const LoopStats ls = live->loopStats();
+  EXPECT_EQ(ls.searches, 1u);
+  ASSERT_GE(ls.accepted, 1u) << "the final search found nothing: the test shows nothing";
+  EXPECT_GE(ls.corrections, 1u);
+  EXPECT_EQ(ls.accepted, offline->loopStats().accepted);
+  const auto a = live->filter().bestTrajectory(), b = offline->filter().bestTrajectory();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_DOUBLE_EQ(a[i].pose.x, b[i].pose.x) << "update " << i;
+    EXPECT_DOUBLE_EQ(a[i].pose.y, b[i].pose.y) << "update " << i;
+    EXPECT_DOUBLE_EQ(a[i].pose.theta, b[i].pose.theta) << "update " << i;
+  }
+  EXPECT_DOUBLE_EQ(live->mapToOdom().x, offline->mapToOdom().x);
+  EXPECT_DOUBLE_EQ(live->mapToOdom().y, offline->mapToOdom().y);
+  EXPECT_DOUBLE_EQ(live->mapToOdom().theta, offline->mapToOdom().theta);
+  const Pose2D moved = live_before.between(live->mapToOdom());
+  EXPECT_GT(std::hypot(moved.x, moved.y) + std::abs(moved.theta), 1e-4)
+      << "map->odom did not follow the correction";
 }
 
 // The back end adds up each search's figures into what /diagnostics and the
