@@ -353,6 +353,7 @@ class SlamNodeCheck(unittest.TestCase):
             return int(float({kv.key: kv.value for kv in status.values}["searches"]))
 
         self.assertTrue(self.pause(True).success)  # no search of the node's own meanwhile
+        time.sleep(SETTLE)  # the scans already queued are processed, and may start one
         self.assertTrue(self.save_map().success)   # applies any search in flight, and its own
         before = searches_after(rospy.Time.now())
         self.assertTrue(self.save_map().success)
