@@ -14,3 +14,6 @@ no_return_clear_range: 2.0  # m of free space a no-return beam clears
 minimum_travel_distance: 0.1
 minimum_travel_heading: 0.1
 particles: 8
+# A 50 m laser sees the corridor 5-10 m back anyway: searching it only adds closures
+# (the synthetic building: 204 accepted, 46 filter corrections with 5 m).
+loop_min_travel: 10.0

@@ -5,7 +5,10 @@
 // the best history and the OccupancyGrid's cells updated). Prints peak RSS, the
 // map-update time and scans/s at 10 %, 50 % and 100 % of the run.
 //
-//   benchmark_building [SCANS] [PARTICLES] [noloop]   (defaults 5200, 12, loop closure on)
+// RATE paces the scans as `rosbag play -r RATE` would (0: as fast as the machine
+// goes), so that loop-closure results come as late as they would live.
+//
+//   benchmark_building [SCANS] [PARTICLES] [loop|noloop] [RATE]   (defaults 5200, 12, loop, 0)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +16,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <unordered_set>
 #include <vector>
 
@@ -124,6 +128,7 @@ int main(int argc, char** argv) {
   const size_t n = argc > 1 ? static_cast<size_t>(std::atol(argv[1])) : 5200;
   const int particles = argc > 2 ? std::atoi(argv[2]) : 12;
   const bool loop_closure = !(argc > 3 && std::string(argv[3]) == "noloop");
+  const double rate = argc > 4 ? std::atof(argv[4]) : 0.0;
 
   SyntheticWorld world;
   Rng layout(5);
@@ -141,6 +146,8 @@ int main(int argc, char** argv) {
       kSide + kCorridor + 2 * kRoomDepth, kSide + kCorridor + 2 * kRoomDepth,
       world.segments().size(), run.scans.size(), kRange, run.scans.size() * kScanPeriod,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - gen0).count());
+  if (rate > 0.0)
+    std::printf("scans paced at %.1fx real time\n", rate);
   std::fflush(stdout);
 
   // The node's shipped settings for long-range lasers (config/long_range.yaml).
@@ -149,6 +156,7 @@ int main(int argc, char** argv) {
   o.threads = 0;
   o.scan.match_point_spacing = 0.05;
   o.scan.no_return_clear_range = 2.0;
+  o.loop.min_travel = 10.0;
   o.loop.enabled = loop_closure;
   Mapper mapper(
       o, /*live=*/true);  // as the node: gated scans tracked at once, no waiting on the back end
@@ -166,6 +174,9 @@ int main(int argc, char** argv) {
       "window) | render tiles | peak RSS (MB) |\n|---|---|---|---|---|---|---|---|\n");
   for (size_t i = 0; i < run.scans.size(); ++i) {
     const double stamp = kScanPeriod * i;
+    if (rate > 0.0)
+      std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                             std::chrono::duration<double>(stamp / rate)));
     ScanInput in{stamp, {}, run.odom[i]};
     convertScan(run.scans[i], LaserMount(), o.scan, &in.points);
     mapper.addScan(std::move(in));
