@@ -63,6 +63,6 @@ occupied_peak_radius: 2
 map_update_interval: 2
 transform_publish_period: 0.05
 transform_tolerance: 0.1
-scan_queue_size: 2
+scan_queue_size: 10
 map_file: ~/minor_map
 save_map_on_exit: false

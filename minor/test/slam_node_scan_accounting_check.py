@@ -35,7 +35,7 @@ RATE = 50.0         # Hz
 BEAMS = 1440
 DURATION = 15.0     # s
 SKIPS = (1, 5, 17)  # header.seq numbers skipped, at three moments
-QUEUE = 2           # the node's default scan_queue_size
+QUEUE = 10          # the node's default scan_queue_size
 ODOM_PAUSE = 1.5    # s
 
 

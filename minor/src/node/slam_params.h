@@ -22,7 +22,7 @@ struct NodeParams {
   double map_update_interval = 2.0;        // s
   double transform_publish_period = 0.05;  // s
   double transform_tolerance = 0.1;        // s
-  int scan_queue_size = 2;
+  int scan_queue_size = 10;
   double occupied_threshold = 0.25;
   double occupied_peak_fraction = 0.4;
   int occupied_peak_radius = 2;
@@ -173,7 +173,8 @@ void visitParams(NodeParams& p, F&& f) {
   f("transform_tolerance", p.transform_tolerance, "s", closed(0.0, 10.0),
     "how far the map->odom tf is future-dated");
   f("scan_queue_size", p.scan_queue_size, "", closed(1, 1000),
-    "scans waiting for processing; older ones are dropped");
+    "scans waiting for processing (room for the burst a tf wait releases); older ones "
+    "are dropped");
   f("map_file", p.map_file, "", kAny,
     "base path that ~save_map writes (.pgm, .yaml, .png, .minorgrid, _trajectory.csv; ~ is home)");
   f("save_map_on_exit", p.save_map_on_exit, "", kAny,
