@@ -259,6 +259,17 @@ SyntheticWorld twoRooms() {
   return w;
 }
 
+// A few particles, a 5 m loop travel: what the two-room runs below share.
+SlamOptions twoRoomsOptions() {
+  SlamOptions o;
+  o.particles = 3;
+  o.threads = 2;
+  o.scan.match_point_spacing = 0.05;
+  o.scan.no_return_clear_range = 2.0;
+  o.loop.min_travel = 5.0;
+  return o;
+}
+
 // Drives a loop around room A, along the corridor, and a loop around room B
 // (twice, so that B closes its own loop), feeding a Mapper; returns it.
 std::unique_ptr<Mapper> driveTwoRooms(const SlamOptions& o, bool live = false,
@@ -309,12 +320,7 @@ std::unique_ptr<Mapper> driveTwoRooms(const SlamOptions& o, bool live = false,
 // keeps A out of reach, and a closure that slipped through would disagree with
 // the graph: no closure between the rooms, while B closes its loop.
 TEST(LoopCloser, TwoIdenticalRoomsAreNeverClosedOntoEachOther) {
-  SlamOptions o;
-  o.particles = 3;
-  o.threads = 2;
-  o.scan.match_point_spacing = 0.05;
-  o.scan.no_return_clear_range = 2.0;
-  o.loop.min_travel = 5.0;
+  SlamOptions o = twoRoomsOptions();
   o.loop.search_interval = 5;
   auto count = [](const Mapper& m, size_t* across, size_t* within) {
     const auto history = m.filter().bestTrajectory();
@@ -344,12 +350,7 @@ TEST(LoopCloser, TwoIdenticalRoomsAreNeverClosedOntoEachOther) {
 // runs end on the same closures, trajectory and map->odom, and map->odom moved
 // with the correction.
 TEST(LoopBackEnd, SavingALiveMapClosesTheLoopAsOfflineDoes) {
-  SlamOptions o;
-  o.particles = 3;
-  o.threads = 2;
-  o.scan.match_point_spacing = 0.05;
-  o.scan.no_return_clear_range = 2.0;
-  o.loop.min_travel = 5.0;
+  SlamOptions o = twoRoomsOptions();
   o.loop.search_interval = 1000000;  // the final search only
   Pose2D live_before;
   const auto live = driveTwoRooms(o, true, &live_before);
