@@ -151,7 +151,7 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/python --junit-xml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-python.xml"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
-  file(GLOB ROSTESTS ${PROJECT_SOURCE_DIR}/test/*.test)
+  file(GLOB ROSTESTS ${PROJECT_SOURCE_DIR}/test/rostest/*.test)
   foreach(t ${ROSTESTS})
     add_rostest(${t})
   endforeach()

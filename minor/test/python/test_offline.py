@@ -3,7 +3,7 @@
 The binary is what minor.binaries.find_slam_offline finds ($MINOR_SLAM_OFFLINE, else
 <repo>/build/ws/devel/lib/minor/slam_offline, else `catkin_find minor slam_offline`, else
 the PATH); the tests skip if it is not built.
-The synthetic bag comes from minor/test/make_test_bag.py.
+The synthetic bag comes from minor/test/support/make_test_bag.py.
 """
 
 import os

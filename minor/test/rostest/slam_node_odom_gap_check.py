@@ -9,6 +9,7 @@ counted under one cause (waiting for tf, queue full, no transform at its stamp,
 ...), and nothing resets the map.
 """
 
+import os
 import sys
 import time
 import unittest
@@ -16,7 +17,8 @@ import unittest
 import rospy
 import rostest
 
-import make_test_bag  # beside this file: run as a script, its folder is on sys.path
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import make_test_bag  # noqa: E402 (the shared test helpers in ../support)
 from node_probe import Monitor, NodeProbe, wait_for
 
 NODES = {"/minor": 2, "/q10/minor": 10}  # node: scan_queue_size

@@ -16,6 +16,7 @@ the sweep that spans a jump was once spread along it; slam_node_odom_jump_deskew
 (beam_timing true, distant_hits false) keeps that from coming back.
 """
 
+import os
 import sys
 import time
 import unittest
@@ -23,7 +24,8 @@ import unittest
 import rospy
 import rostest
 
-import make_test_bag  # beside this file: run as a script, its folder is on sys.path
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import make_test_bag  # noqa: E402 (the shared test helpers in ../support)
 from node_probe import Monitor, NodeProbe, wait_for
 
 NODE = "/minor"

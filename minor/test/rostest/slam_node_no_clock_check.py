@@ -14,6 +14,7 @@ This checker runs under use_sim_time too: it waits in wall time only (time.time,
 never rospy's sleeps or timeouts, which would wait for /clock as well).
 """
 
+import os
 import sys
 import time
 import unittest
@@ -22,6 +23,7 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticStatus
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from node_probe import NodeProbe, wait_for
 
 NODE = "/minor"

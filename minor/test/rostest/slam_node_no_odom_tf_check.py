@@ -12,6 +12,7 @@ node gave up on odometry stayed in its tf filter for ever, waiting for odom ->
 base, counted under no cause; now they are dropped as "dropped waiting for tf".
 """
 
+import os
 import sys
 import unittest
 
@@ -19,7 +20,8 @@ import rospy
 import rostest
 import tf2_ros
 
-import make_test_bag  # beside this file: run as a script, its folder is on sys.path
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import make_test_bag  # noqa: E402 (the shared test helpers in ../support)
 from node_probe import NodeProbe, wait_for
 
 NODE = "/minor"

@@ -20,6 +20,7 @@ parameter mutants (default 520) sets how many mutants go out.
 
 import math
 import random
+import os
 import sys
 import time
 import unittest
@@ -27,7 +28,8 @@ import unittest
 import rospy
 import rostest
 
-import make_test_bag  # beside this file: run as a script, its folder is on sys.path
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import make_test_bag  # noqa: E402 (the shared test helpers in ../support)
 from node_probe import Monitor, NodeProbe, wait_for
 
 NODE = "/minor"

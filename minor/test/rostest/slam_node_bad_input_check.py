@@ -8,6 +8,7 @@ malformed scans as rejected (diagnostics) and have warned on /rosout.
 """
 
 import math
+import os
 import sys
 import threading
 import time
@@ -23,7 +24,8 @@ from nav_msgs.msg import OccupancyGrid
 from nav_msgs.srv import GetMap
 from rosgraph_msgs.msg import Log
 
-import make_test_bag  # beside this file: run as a script, its folder is on sys.path
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import make_test_bag  # noqa: E402 (the shared test helpers in ../support)
 
 NODE = "/minor"
 WAIT = 30.0

@@ -19,6 +19,7 @@ filter (it holds 50) and by the processing queue (2) when those it held come
 out at once: causes that must show in the counts.
 """
 
+import os
 import sys
 import time
 import unittest
@@ -26,7 +27,8 @@ import unittest
 import rospy
 import rostest
 
-import make_test_bag  # beside this file: run as a script, its folder is on sys.path
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import make_test_bag  # noqa: E402 (the shared test helpers in ../support)
 from node_probe import LOST_UPSTREAM, RECEIVED, NodeProbe
 
 NODE = "/minor"
