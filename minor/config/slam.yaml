@@ -1,6 +1,6 @@
 # PF-TinySLAM defaults for a TurtleBot3 burger with an LDS-01 (360 beams, 3.5 m).
 # Exactly the node's built-in defaults (tools/gen_params.sh writes this file; a test
-# checks that it, the code and the README agree).
+# checks that it, the code and the table in docs/ros_api.md agree).
 map_frame: map
 odom_frame: odom
 base_frame: base_footprint

@@ -1,7 +1,7 @@
-"""The README's GMapping -> minor table is the one in the code
+"""The GMapping -> minor table of docs/migrating.md is the one in the code
 (`slam_offline --print-gmapping-markdown`, from src/node/gmapping_names.cpp), and
 every minor name in it is a parameter that `slam_offline --print-params` knows.
-tools/gen_params.sh writes the README block; these fail when either drifts."""
+tools/gen_params.sh writes the block; these fail when either drifts."""
 
 import os
 import re
@@ -12,14 +12,15 @@ import pytest
 from offline_tool import SLAM_OFFLINE, needs_binary
 
 HERE = os.path.dirname(os.path.realpath(__file__))
-README = os.path.abspath(os.path.join(HERE, "..", "..", "..", "README.md"))
+MIGRATING = os.path.abspath(os.path.join(HERE, "..", "..", "..", "docs", "migrating.md"))
 BEGIN, END = "<!-- gmapping:begin -->", "<!-- gmapping:end -->"
 ROW = re.compile(r"^\| `([A-Za-z_]+)` \| (?:`([a-z0-9_]+)`|none) \| (.+) \|$")
 
 
-def readme_rows(text):
+def table_rows(text):
     """[(gmapping, minor or None, note)] between the markers; a malformed row fails."""
-    assert text.count(BEGIN) == 1 and text.count(END) == 1, "README needs one gmapping block"
+    assert text.count(BEGIN) == 1 and text.count(END) == 1, \
+        "docs/migrating.md needs one gmapping block"
     block = text[text.index(BEGIN) + len(BEGIN):text.index(END)]
     rows = []
     for line in block.strip().splitlines():
@@ -34,14 +35,14 @@ def readme_rows(text):
 def code_rows():
     out = subprocess.run([SLAM_OFFLINE, "--print-gmapping-markdown"], stdout=subprocess.PIPE,
                          universal_newlines=True, check=True).stdout
-    return readme_rows("%s\n%s\n%s" % (BEGIN, out, END))
+    return table_rows("%s\n%s\n%s" % (BEGIN, out, END))
 
 
 @needs_binary
-def test_readme_table_is_the_code_table():
-    with open(README) as f:
-        readme = readme_rows(f.read())
-    assert readme == code_rows(), "run tools/gen_params.sh to rewrite the README's table"
+def test_migrating_table_is_the_code_table():
+    with open(MIGRATING) as f:
+        documented = table_rows(f.read())
+    assert documented == code_rows(), "run tools/gen_params.sh to rewrite docs/migrating.md's table"
 
 
 @needs_binary
@@ -67,9 +68,9 @@ def test_slam_offline_names_the_equivalent(tmp_path):
 def test_the_comparison_catches_an_edit():
     text = "%s\n| GMapping | minor | note |\n|---|---|---|\n| `delta` | `resolution` | x |\n%s" % (
         BEGIN, END)
-    assert readme_rows(text) == [("delta", "resolution", "x")]
-    assert readme_rows(text.replace("`resolution`", "none")) == [("delta", None, "x")]
+    assert table_rows(text) == [("delta", "resolution", "x")]
+    assert table_rows(text.replace("`resolution`", "none")) == [("delta", None, "x")]
     with pytest.raises(AssertionError):
-        readme_rows(text.replace("| x |", "x |"))
+        table_rows(text.replace("| x |", "x |"))
     with pytest.raises(AssertionError):
-        readme_rows(text.replace(END, ""))
+        table_rows(text.replace(END, ""))

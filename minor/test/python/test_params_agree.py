@@ -2,8 +2,9 @@
 
   * the code: `slam_offline --print-params` (name: value lines, from visitParams),
   * the shipped minor/config/slam.yaml (exactly the defaults, name: value per line),
-  * the README's table between <!-- params:begin --> and <!-- params:end -->, rows
-    | `~name` | type | `default` | unit | meaning |
+  * the parameter table of docs/ros_api.md between <!-- params:begin --> and
+    <!-- params:end -->, rows | `~name` | type | `default` | unit | range | meaning |
+    (tools/gen_params.sh writes it)
 
 Same names, same values (numbers compared numerically). The last tests check
 that the comparison itself catches a real mismatch, on edited temporary copies.
@@ -22,7 +23,8 @@ from offline_tool import SLAM_OFFLINE, needs_binary
 HERE = os.path.dirname(os.path.realpath(__file__))
 REPO = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
 CONFIG = os.path.join(REPO, "minor", "config", "slam.yaml")
-README = os.path.join(REPO, "README.md")
+ROS_API = os.path.join(REPO, "docs", "ros_api.md")
+ROS_API_NAME = "docs/ros_api.md"
 BEGIN, END = "<!-- params:begin -->", "<!-- params:end -->"
 ROW = re.compile(r"^\s*\|\s*`~([A-Za-z0-9_]+)`\s*\|\s*([A-Za-z0-9_]+)\s*\|\s*`([^`]*)`\s*\|")
 TYPES = {"bool": (bool,), "int": (int,), "double": (int, float), "string": (str,)}
@@ -53,7 +55,7 @@ def parse_name_value(text, where):
     return out
 
 
-def parse_readme(text, where=README):
+def parse_table(text, where=ROS_API):
     """Ordered [(name, value, type)] of the table rows between the markers."""
     lines = text.splitlines()
     begins = [i for i, l in enumerate(lines) if BEGIN in l]
@@ -123,10 +125,10 @@ def config_params(path=None):
                             path)
 
 
-def readme_rows(path=None):
-    path = path or README
-    return parse_readme(read(path, "its parameter table comes from "
-                                   "slam_offline --print-params-markdown"), path)
+def table_rows(path=None):
+    path = path or ROS_API
+    return parse_table(read(path, "its parameter table comes from "
+                                  "slam_offline --print-params-markdown"), path)
 
 
 @needs_binary
@@ -137,23 +139,24 @@ def test_config_holds_the_code_defaults(code_defaults):
 
 
 @needs_binary
-def test_readme_table_holds_the_code_defaults(code_defaults):
-    rows = readme_rows()
-    problems = mismatches(code_defaults, [(n, v) for n, v, _ in rows], "README.md",
+def test_ros_api_table_holds_the_code_defaults(code_defaults):
+    rows = table_rows()
+    problems = mismatches(code_defaults, [(n, v) for n, v, _ in rows], ROS_API_NAME,
                           "slam_offline --print-params")
     assert not problems, "\n".join(problems)
 
 
-def test_readme_types_match_values():
-    for name, value, type_name in readme_rows():
-        assert type_name in TYPES, "README.md: ~%s has unknown type %r" % (name, type_name)
+def test_ros_api_types_match_values():
+    for name, value, type_name in table_rows():
+        assert type_name in TYPES, \
+            "%s: ~%s has unknown type %r" % (ROS_API_NAME, name, type_name)
         ok = isinstance(value, TYPES[type_name]) and (type_name == "bool") == isinstance(value, bool)
-        assert ok, "README.md: ~%s is %s but its default is %r" % (name, type_name, value)
+        assert ok, "%s: ~%s is %s but its default is %r" % (ROS_API_NAME, name, type_name, value)
 
 
-def test_config_agrees_with_readme():
+def test_config_agrees_with_ros_api_table():
     # Needs no binary: the two documents against each other.
-    problems = mismatches(config_params(), [(n, v) for n, v, _ in readme_rows()], "README.md",
+    problems = mismatches(config_params(), [(n, v) for n, v, _ in table_rows()], ROS_API_NAME,
                           "config/slam.yaml")
     assert not problems, "\n".join(problems)
 
@@ -164,7 +167,7 @@ SAMPLE = [("map_frame", "map"), ("use_odom", True), ("particles", 10), ("resolut
           ("sigma_theta", 20.0), ("map_file", "minor_map")]
 
 
-def _sample_readme():
+def _sample_table():
     rows = ["| `~%s` | %s | `%s` | - | something |"
             % (n, "bool" if isinstance(v, bool) else "int" if isinstance(v, int)
                else "double" if isinstance(v, float) else "string",
@@ -179,9 +182,9 @@ def test_comparison_accepts_equal_numbers_in_other_spellings(tmp_path):
     p.write_text("# comment\nmap_frame: map\nuse_odom: true\nparticles: 10.0\nresolution: 5e-2\n"
                  "sigma_theta: 20\nmap_file: minor_map\n")
     assert mismatches(SAMPLE, config_params(str(p)), "copy") == []
-    r = tmp_path / "README.md"
-    r.write_text(_sample_readme())
-    assert mismatches(SAMPLE, [(n, v) for n, v, _ in readme_rows(str(r))], "copy") == []
+    r = tmp_path / "ros_api.md"
+    r.write_text(_sample_table())
+    assert mismatches(SAMPLE, [(n, v) for n, v, _ in table_rows(str(r))], "copy") == []
 
 
 @pytest.mark.parametrize("edit, expect", [
@@ -216,15 +219,15 @@ def test_comparison_catches_config_mismatch(tmp_path, edit, expect):
     (lambda t: t.replace("`0.05`", "`0.1`", 1), "resolution"),
     (lambda t: "\n".join(l for l in t.splitlines() if "`~map_file`" not in l), "map_file"),
 ])
-def test_comparison_catches_readme_mismatch(tmp_path, edit, expect):
-    r = tmp_path / "README.md"
-    r.write_text(edit(_sample_readme()))
-    problems = mismatches(SAMPLE, [(n, v) for n, v, _ in readme_rows(str(r))], "copy")
+def test_comparison_catches_table_mismatch(tmp_path, edit, expect):
+    r = tmp_path / "ros_api.md"
+    r.write_text(edit(_sample_table()))
+    problems = mismatches(SAMPLE, [(n, v) for n, v, _ in table_rows(str(r))], "copy")
     assert any(expect in pr for pr in problems), problems
 
 
-def test_readme_without_markers_is_an_error(tmp_path):
-    r = tmp_path / "README.md"
-    r.write_text(_sample_readme().replace(END, ""))
+def test_table_without_markers_is_an_error(tmp_path):
+    r = tmp_path / "ros_api.md"
+    r.write_text(_sample_table().replace(END, ""))
     with pytest.raises(AssertionError):
-        parse_readme(r.read_text(), str(r))
+        parse_table(r.read_text(), str(r))
