@@ -18,7 +18,7 @@ README_MAX_LINES = 200
 
 # Pages that other work in progress writes and the docs already link. A link to one
 # of these may point to a missing file, and to no other. The lead empties this list
-# when those pages are merged.
+# at merge, as those pages arrive (a test fails while a page here exists).
 PENDING_PAGES = {
     "docs/on_your_robot.md",
     "docs/localization.md",
@@ -146,6 +146,12 @@ def test_pending_pages_are_linked_docs_pages():
     for page in PENDING_PAGES:
         assert page.startswith("docs/") and page.endswith(".md"), page
         assert page in linked, "%s is pending but nothing links it" % page
+
+
+def test_a_page_that_exists_is_no_longer_pending():
+    # Keeps the list honest: once a page is merged, its links are checked like any other.
+    present = sorted(p for p in PENDING_PAGES if os.path.exists(os.path.join(REPO, p)))
+    assert not present, "remove %s from PENDING_PAGES: the page exists now" % ", ".join(present)
 
 
 # --- the checker catches real breakage ----------------------------------------
