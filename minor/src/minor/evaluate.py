@@ -12,8 +12,10 @@ import sys
 
 from minor.map_io import load_map
 from minor.relations import load_relations
-from minor.scores import evaluate, format_scores
-from minor.trajectory import load_trajectory
+from minor.scores import evaluate, format_scores, headline
+from minor.run_anchor import (FIRST_SCAN_KEY, GROUND_TRUTH_TOPIC, first_scan_stamp,
+                              load_bag_truth)
+from minor.trajectory import interpolate, load_trajectory
 from minor.trajectory_metrics import map_to_world_from_truth
 
 
@@ -23,6 +25,8 @@ def build_parser():
         "truth, map precision/recall/F1, Kuemmerle et al. 2009 relations.",
         formatter_class=argparse.RawDescriptionHelpFormatter, epilog="""\
 examples:
+  evaluate --bag run.bag --map off/map.yaml --traj off/trajectory.csv \\
+           --gt-map minor/worlds/turtlebot3_world_map.yaml
   evaluate --traj out/trajectory.csv --gt ground_truth.csv \\
            [--map out/map.yaml --gt-map minor/worlds/room_map.yaml]
   evaluate --map out/map.yaml --gt-map minor/worlds/room_map.yaml --map-to-world X Y YAW
@@ -32,6 +36,11 @@ examples:
                    "needed by --gt and --relations, not by map-only scoring")
     p.add_argument("--traj-format", choices=["auto", "csv", "tum"], default="auto")
     p.add_argument("--gt", help="ground-truth trajectory (CSV or TUM), world frame")
+    p.add_argument("--bag", help="take the ground truth from this bag's --gt-topic "
+                   "(a recorded simulator run: its own ground truth); needs ROS's rosbag")
+    p.add_argument("--gt-topic", default=GROUND_TRUTH_TOPIC,
+                   help="nav_msgs/Odometry topic of --bag holding the true pose "
+                   "(default %s)" % GROUND_TRUTH_TOPIC)
     p.add_argument("--assoc", choices=["interpolate", "nearest"],
                    default="interpolate",
                    help="ground truth interpolated at estimate stamps (default) "
@@ -49,9 +58,11 @@ examples:
                    "and the unaligned ATE: the robot's base pose at the FIRST "
                    "PROCESSED scan (the trajectory's first stamp), not the world's "
                    "start pose, which the robot may have left before SLAM took its "
-                   "first scan. Default with --traj and --gt: the ground truth at "
-                   "the trajectory's first stamp; else the identity (the map "
-                   "frame is the world frame)")
+                   "first scan. Default with ground truth (--gt or --bag): the ground "
+                   "truth at that scan's stamp, read from --traj, else from the map "
+                   "YAML's first_scan_stamp, else from the trajectory saved beside "
+                   "the map; without ground truth the identity (the map frame is "
+                   "the world frame)")
     p.add_argument("--tolerance-cells", type=int, default=1)
     p.add_argument("--relations", help="Kuemmerle .relations file")
     p.add_argument("--relations-max-dt", type=float, default=1e-3,
@@ -65,17 +76,34 @@ examples:
 
 def _map_to_world(args, est, gt):
     """(pose, source): --map-to-world if given, else the ground truth at the
-    trajectory's first stamp, so that nobody has to know which pose the map
-    frame is (see map_to_world_from_truth); (None, None) if neither."""
+    first processed scan, so that nobody has to know which pose the map frame
+    is (see map_to_world_from_truth and minor.run_anchor); (None, None) if
+    neither. Raises ValueError when there is ground truth but no stamp for it."""
     if args.map_to_world is not None:
         return list(args.map_to_world), "--map-to-world"
-    found = map_to_world_from_truth(est, gt) if est is not None and gt is not None else None
-    if found is None:
+    if gt is None:
         return None, None
-    pose, t = found
-    which = ("the trajectory's first stamp" if t == est.t[0]
-             else "the first trajectory stamp it covers")
-    return [float(v) for v in pose], "the ground truth at t = %.3f s, %s" % (t, which)
+    if est is not None:
+        found = map_to_world_from_truth(est, gt)
+        if found is None:
+            raise ValueError("the ground truth covers no stamp of the trajectory "
+                             "(%.3f .. %.3f s against %.3f .. %.3f s)"
+                             % (gt.t[0], gt.t[-1], est.t[0], est.t[-1]))
+        pose, t = found
+        which = ("the trajectory's first stamp" if t == est.t[0]
+                 else "the first trajectory stamp it covers")
+        return [float(v) for v in pose], "the ground truth at t = %.3f s, %s" % (t, which)
+    t, where = first_scan_stamp(args.map)
+    if t is None:
+        raise ValueError("%s does not say when its first scan was (no %s, no "
+                         "trajectory beside it): give --traj or --map-to-world"
+                         % (args.map, FIRST_SCAN_KEY))
+    poses, valid = interpolate(gt, [t])
+    if not valid[0]:
+        raise ValueError("the ground truth (%.3f .. %.3f s) does not cover the first "
+                         "scan at %.3f s (%s)" % (gt.t[0], gt.t[-1], t, where))
+    return ([float(v) for v in poses[0]],
+            "the ground truth at t = %.3f s, %s" % (t, where))
 
 
 def main(argv=None):
@@ -83,27 +111,44 @@ def main(argv=None):
     if bool(args.map) != bool(args.gt_map):
         print("evaluate: --map and --gt-map go together", file=sys.stderr)
         return 2
+    if args.gt and args.bag:
+        print("evaluate: give the ground truth once: --gt or --bag", file=sys.stderr)
+        return 2
     if not args.traj and (args.gt or args.relations):
         print("evaluate: --gt and --relations score a trajectory: give --traj",
               file=sys.stderr)
+        return 2
+    if args.bag and not args.traj and not args.map:
+        print("evaluate: --bag is the ground truth: give --traj or --map and --gt-map "
+              "to score against it", file=sys.stderr)
         return 2
     if not args.traj and not args.map:
         print("evaluate: nothing to score: give --traj (with --gt or --relations) "
               "or --map and --gt-map", file=sys.stderr)
         return 2
     est = load_trajectory(args.traj, args.traj_format) if args.traj else None
-    gt = load_trajectory(args.gt) if args.gt else None
+    try:
+        gt = (load_trajectory(args.gt) if args.gt else
+              load_bag_truth(args.bag, args.gt_topic) if args.bag else None)
+    except (OSError, ValueError) as e:
+        print("evaluate: %s" % e, file=sys.stderr)
+        return 2
     est_map = gt_map = None
     if args.map:
         est_map, gt_map = load_map(args.map), load_map(args.gt_map)
     rel = load_relations(args.relations) if args.relations else None
-    map_to_world, source = _map_to_world(args, est, gt)
+    try:
+        map_to_world, source = _map_to_world(args, est, gt)
+    except ValueError as e:
+        print("evaluate: %s" % e, file=sys.stderr)
+        return 2
     if source:
         print("map to world: x %.3f m, y %.3f m, yaw %.3f rad (%s)"
               % (tuple(map_to_world) + (source,)))
     elif est_map is not None:
         print("map to world: not given, so the map frame is taken as the world frame")
-    scores = evaluate(est, gt, est_map, gt_map, map_to_world, rel,
+    # Without a trajectory the ground truth only places the map.
+    scores = evaluate(est, gt if est is not None else None, est_map, gt_map, map_to_world, rel,
                       assoc=args.assoc, max_dt=args.max_dt, max_gap=args.max_gap,
                       segment_length=args.segment,
                       relations_max_dt=args.relations_max_dt,
@@ -112,6 +157,8 @@ def main(argv=None):
         scores["map_to_world"] = {"pose": [float(v) for v in map_to_world],
                                   "source": source}
     print(format_scores(scores))
+    if "ate" in scores or "map" in scores:
+        print("scores: %s" % headline(scores))
     if args.json:
         d = os.path.dirname(os.path.abspath(args.json))
         os.makedirs(d, exist_ok=True)

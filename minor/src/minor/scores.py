@@ -99,3 +99,16 @@ def format_scores(scores):
                                              label, w2, text, unit))
         last = sec
     return "\n".join(lines)
+
+
+def headline(scores):
+    """One line of the scores a run is judged by: the SE(2)-aligned ATE RMSE and
+    the map's precision, recall and F1 (those present), e.g. for a console."""
+    parts = []
+    if "ate" in scores:
+        parts.append("ATE %.3f m" % scores["ate"]["rmse_m"])
+    m = scores.get("map")
+    if m:
+        parts.append("precision %.3f, recall %.3f, F1 %.3f"
+                     % (m["precision"], m["recall"], m["f1"]))
+    return ", ".join(parts) if parts else "no scores"
