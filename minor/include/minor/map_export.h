@@ -27,6 +27,10 @@ struct OccupancyRows {
   double resolution = 0.05;                     // m/cell
   double origin_x = 0.0, origin_y = 0.0;        // m
   std::function<void(int y, int8_t* out)> row;  // fills `width` cells of row y
+  // When the map frame was the robot's base pose (the first processed scan), s;
+  // written to the YAML as first_scan_stamp so that a scorer finds the map in the
+  // world from the ground truth then. Negative: unknown, not written.
+  double first_scan_stamp = -1.0;
 };
 
 /// The rows of a dense map.
@@ -47,7 +51,8 @@ struct SaveThresholds {
   int free = 25;      // <= this is written 254 (white); the rest 205 (grey)
 };
 
-/// Writes `base`.pgm + `base`.yaml as map_server/map_saver do. Returns false and
+/// Writes `base`.pgm + `base`.yaml as map_server/map_saver do (plus
+/// first_scan_stamp when known, a key map_server ignores). Returns false and
 /// sets `error` on failure.
 bool saveMapServerFiles(const OccupancyRows& map, const std::string& base, const SaveThresholds& t,
                         std::string* error);

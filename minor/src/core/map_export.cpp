@@ -224,12 +224,21 @@ bool saveMapServerFiles(const OccupancyRows& map, const std::string& base, const
   char buf[256];
   std::snprintf(buf, sizeof(buf),
                 "resolution: %.6f\norigin: [%.6f, %.6f, 0.000000]\nnegate: 0\n"
-                "occupied_thresh: 0.65\nfree_thresh: 0.196\n\n",
+                "occupied_thresh: 0.65\nfree_thresh: 0.196\n",
                 map.resolution, map.origin_x, map.origin_y);
+  std::string meta = buf;
+  if (map.first_scan_stamp >= 0) {
+    std::snprintf(buf, sizeof(buf),
+                  "# the map frame is the base's pose at this stamp (s); map_server ignores it\n"
+                  "first_scan_stamp: %.9f\n",
+                  map.first_scan_stamp);
+    meta += buf;
+  }
   // The image first, so that the YAML never names a PGM that is not there yet.
   if (!pgm_file.commit(error))
     return false;
-  return writeFileAtomically(yaml, "image: " + yamlQuoted(baseName(pgm)) + "\n" + buf, error);
+  return writeFileAtomically(yaml, "image: " + yamlQuoted(baseName(pgm)) + "\n" + meta + "\n",
+                             error);
 }
 
 bool savePng(const OccupancyRows& map, const std::string& path,

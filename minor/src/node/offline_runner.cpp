@@ -26,6 +26,7 @@ namespace minor {
 namespace {
 
 constexpr size_t kMessagesPerCause = 5;  // printed per cause, then only counted
+constexpr size_t kRecentStamps = 32;     // per child frame, to leave out repeated transforms
 
 }  // namespace
 
@@ -76,6 +77,16 @@ void OfflineRunner::processScan(const sensor_msgs::LaserScan& scan) {
     case ScanProcessor::Outcome::kTimeJump:
       std::cerr << "slam_offline: " << processor_->message() << "\n";
       break;
+    case ScanProcessor::Outcome::kNoTransform:
+      // A recording starts with scans older than the first transform that places
+      // them (the recorder subscribed to the scans first): normal, so only counted,
+      // unless no scan is ever placed (play() says why then).
+      if (after.processed == 0) {
+        if (startup_messages_.size() < kMessagesPerCause)
+          startup_messages_.push_back(processor_->message());
+        break;
+      }
+      [[fallthrough]];
     default:
       // The first few of each kind of trouble, then only the counts in the summary.
       if ((after.rejected > before.rejected && after.rejected <= kMessagesPerCause) ||
@@ -119,10 +130,7 @@ bool OfflineRunner::playBag(const std::string& path, const std::string& scan_top
         continue;
       const bool is_static = m.getTopic() == "/tf_static";
       for (const auto& t : msg->transforms) {
-        try {
-          tf_.setTransform(t, "bag", is_static);
-        } catch (const std::exception&) {
-        }
+        addTransform(t, is_static);
         if (!is_static)
           latest_tf = std::max(latest_tf, t.header.stamp.toSec());
       }
@@ -146,13 +154,39 @@ bool OfflineRunner::playBag(const std::string& path, const std::string& scan_top
   return true;
 }
 
+void OfflineRunner::addTransform(const geometry_msgs::TransformStamped& t, bool is_static) {
+  if (!is_static) {
+    // tf2 keeps one transform per stamp and warns (TF_REPEATED_DATA) about the
+    // rest; a log that carries repeats loses nothing when they are left out here.
+    std::deque<ros::Time>& recent = recent_stamps_[t.child_frame_id];
+    if (std::find(recent.begin(), recent.end(), t.header.stamp) != recent.end())
+      return;
+    recent.push_back(t.header.stamp);
+    if (recent.size() > kRecentStamps)
+      recent.pop_front();
+  }
+  try {
+    tf_.setTransform(t, "bag", is_static);
+  } catch (const std::exception&) {
+  }
+}
+
 void OfflineRunner::showProgress(bool last) {
-  if (progress_ == Progress::kQuiet || (progress_ == Progress::kAuto && !terminal_))
+  if (progress_ == Progress::kQuiet)
     return;
   const auto now = std::chrono::steady_clock::now();
-  const double period = progress_ == Progress::kLines ? 10.0 : 2.0;
-  if (!last && std::chrono::duration<double>(now - last_progress_).count() < period)
-    return;
+  // Off a terminal (a log file, a pipe) a new line at every 10 % of the scans.
+  const bool by_tenths = progress_ == Progress::kAuto && !terminal_;
+  if (by_tenths) {
+    const int tenths = total_scans_ ? static_cast<int>(10 * counts_.scans / total_scans_) : 0;
+    if (tenths <= progress_tenths_ && !(last && progress_tenths_ < 10))
+      return;
+    progress_tenths_ = last ? 10 : tenths;
+  } else {
+    const double period = progress_ == Progress::kLines ? 10.0 : 2.0;
+    if (!last && std::chrono::duration<double>(now - last_progress_).count() < period)
+      return;
+  }
   last_progress_ = now;
   const double wall = std::chrono::duration<double>(now - start_).count();
   const double data =
@@ -164,7 +198,7 @@ void OfflineRunner::showProgress(bool last) {
                 counts_.scans, total_scans_,
                 total_scans_ ? 100.0 * counts_.scans / total_scans_ : 0.0, data,
                 counts_.scans / std::max(wall, 1e-9), data / std::max(wall, 1e-9), peakRssMb());
-  if (progress_ == Progress::kLines)
+  if (progress_ == Progress::kLines || by_tenths)
     std::cerr << line << "\n";
   else
     std::cerr << "\r" << line << "\033[K" << (last ? "\n" : "") << std::flush;
@@ -186,6 +220,9 @@ bool OfflineRunner::play(const std::vector<std::string>& bags, const std::string
   for (const std::string& path : bags)
     if (!playBag(path, scan_topic, error))
       return false;
+  if (processor_ && processor_->counts().processed == 0)
+    for (const std::string& m : startup_messages_)
+      std::cerr << "slam_offline: " << m << "\n";
   // The last loop-closure search and an optimisation of the whole graph.
   if (processor_)
     processor_->mapper().finish();
@@ -209,8 +246,10 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
   MapRenderer renderer(params_.slam.resolution, renderOptions(params_));
   renderer.sync(mapper.globalHistory());
 
-  const bool saved =
-      saveMapFiles(occupancyRows(renderer.grid()), pf.best().map, out_dir + "/map", xy, &message);
+  OccupancyRows rows = occupancyRows(renderer.grid());
+  if (!traj.empty())
+    rows.first_scan_stamp = traj.front().stamp;  // the map frame's moment, for evaluate
+  const bool saved = saveMapFiles(rows, pf.best().map, out_dir + "/map", xy, &message);
   if (!saved) {
     *error = message;
     return false;
@@ -264,7 +303,11 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
       !writeFileAtomically(out_dir + "/summary.yaml", summary, error) ||
       !writeFileAtomically(out_dir + "/params.yaml", formatParams(params_), error))
     return false;
-  *summary_text = std::string(summary) + message + "\n";
+  *summary_text = std::string(summary) + "slam_offline: saved " + out_dir +
+                  "/{map.pgm,map.yaml,map.png,map.minorgrid,trajectory.csv,trajectory.tum,"
+                  "closures.csv,summary.yaml,params.yaml} (" +
+                  std::to_string(rows.width) + "x" + std::to_string(rows.height) + " cells, " +
+                  std::to_string(traj.size()) + " poses)\n";
   return true;
 }
 

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <chrono>
+#include <deque>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,7 +32,7 @@ class OfflineRunner {
 
   /// How progress is shown on stderr while play() runs.
   enum class Progress {
-    kAuto,   // a line rewritten every 2 s when stderr is a terminal, else nothing
+    kAuto,   // a line rewritten every 2 s on a terminal, else a line every 10 % of the scans
     kLines,  // a new line every 10 s, for logs of long runs
     kQuiet,
   };
@@ -49,14 +51,16 @@ class OfflineRunner {
   /// Wall time spent in play(), s.
   double wallTime() const { return wall_time_; }
 
-  /// Writes map.{pgm,yaml,png,minorgrid}, trajectory.{csv,tum}, summary.yaml and
-  /// params.yaml into `out_dir`. `summary` receives the summary's text.
+  /// Writes map.{pgm,yaml,png,minorgrid}, trajectory.{csv,tum}, closures.csv,
+  /// summary.yaml and params.yaml into `out_dir`. `summary` receives the summary's
+  /// text, and a last line naming the files written.
   bool writeOutputs(const std::string& out_dir, std::string* summary, std::string* error);
 
  private:
   void processScan(const sensor_msgs::LaserScan& scan);
   void showProgress(bool last);
   bool playBag(const std::string& path, const std::string& scan_topic, std::string* error);
+  void addTransform(const geometry_msgs::TransformStamped& t, bool is_static);
 
   NodeParams params_;
   tf2::BufferCore tf_;
@@ -66,6 +70,11 @@ class OfflineRunner {
   Progress progress_ = Progress::kAuto;
   bool terminal_ = false;
   size_t total_scans_ = 0;
+  std::vector<std::string> startup_messages_;  // tf misses before the first processed scan
+  int progress_tenths_ = 0;                    // the last 10 % step reported (kAuto off a terminal)
+  // The stamps recently inserted per child frame: tf2 warns about (and drops) a
+  // transform repeated at a stamp it holds, as some logs carry them.
+  std::map<std::string, std::deque<ros::Time>> recent_stamps_;
   std::chrono::steady_clock::time_point start_, last_progress_;
 };
 

@@ -20,8 +20,10 @@ void usage() {
   std::cerr
       << "usage: slam_offline --bag FILE [--bag FILE ...] --out DIR [--params FILE.yaml]\n"
          "                    [--scan-topic /scan] [--progress | --quiet] [_name:=value ...]\n"
-         "  --progress  a progress line every 10 s (on a terminal: rewritten every 2 s)\n"
+         "  --progress  a new progress line every 10 s\n"
          "  --quiet     no progress line\n"
+         "  (default: on a terminal one line rewritten every 2 s, else a line every 10 % of\n"
+         "   the scans; all on stderr)\n"
          "       slam_offline --print-params | --print-params-markdown | "
          "--print-gmapping-markdown\n";
 }
