@@ -10,13 +10,13 @@
   <arg name="rviz" default="true" doc="start rviz"/>
   <arg name="params" default="$(find minor)/config/slam.yaml" doc="YAML file of node parameters"/>
   <arg name="scan_topic" default="scan" doc="LaserScan topic in the bag"/>
-  <arg name="base_frame" default="" doc="robot base frame in the bag's tf; empty: the params file's (the laser's parent when it is not in tf)"/>
-  <arg name="odom_frame" default="" doc="odometry frame in the bag's tf; empty: the params file's"/>
-  <arg name="map_frame" default="" doc="frame of the map; empty: the params file's (map)"/>
-  <arg name="use_odom" default="" doc="true/false: use odometry; empty: the params file's"/>
-  <arg name="particles" default="" doc="number of particles; empty: the params file's"/>
-  <arg name="seed" default="" doc="random seed; empty: the params file's"/>
-  <arg name="map_file" default="" doc="base path of the saved map and trajectory; empty: the params file's (~/minor_map)"/>
+  <arg name="base_frame" default="unset" doc="robot base frame in the bag's tf; unset: the params file's (the laser's parent when it is not in tf)"/>
+  <arg name="odom_frame" default="unset" doc="odometry frame in the bag's tf; unset: the params file's"/>
+  <arg name="map_frame" default="unset" doc="frame of the map; unset: the params file's (map)"/>
+  <arg name="use_odom" default="unset" doc="true/false: use odometry; unset: the params file's"/>
+  <arg name="particles" default="unset" doc="number of particles; unset: the params file's"/>
+  <arg name="seed" default="unset" doc="random seed; unset: the params file's"/>
+  <arg name="map_file" default="unset" doc="base path of the saved map and trajectory; unset: the params file's (~/minor_map)"/>
   <arg name="save_map_on_exit" default="true" doc="save map and trajectory to map_file when the launch stops"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -26,7 +26,7 @@
     <remap from="/tf" to="bag/tf"/>
     <remap from="/tf_static" to="bag/tf_static"/>
   </node>
-  <arg name="relay_map_frame" value="$(eval arg('map_frame') or 'map')"/>
+  <arg name="relay_map_frame" value="$(eval 'map' if arg('map_frame') in ('', 'unset') else arg('map_frame'))"/>
   <node pkg="minor" type="tf_relay" name="tf_relay" output="screen">
     <param name="map_frame" value="$(arg relay_map_frame)"/>
     <param name="reset_use_sim_time" value="true"/>

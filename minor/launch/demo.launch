@@ -3,8 +3,8 @@
 <launch>
   <arg name="world" default="turtlebot3_world" doc="simulated world (see sim.launch)"/>
   <arg name="out" default="$(env HOME)/minor_demo" doc="output folder"/>
-  <arg name="particles" default="" doc="number of particles; empty: the params file's (10)"/>
-  <arg name="use_odom" default="" doc="true/false: use odometry; empty: the params file's (true)"/>
+  <arg name="particles" default="unset" doc="number of particles; unset: the params file's (10)"/>
+  <arg name="use_odom" default="unset" doc="true/false: use odometry; unset: the params file's (true)"/>
   <arg name="speed" default="3.0" doc="simulated seconds per wall second"/>
   <arg name="loops" default="1" doc="laps of the route"/>
   <arg name="seed" default="1" doc="simulator noise seed"/>

@@ -7,8 +7,8 @@
   <arg name="terminal" default="xterm -e" doc="command that opens a terminal for teleop; empty, or not installed: this terminal"/>
   <arg name="autodrive" default="false" doc="drive the world's route automatically"/>
   <arg name="loops" default="1" doc="autodrive: laps of the route"/>
-  <arg name="use_odom" default="" doc="true/false: use odometry; empty: the params file's (true)"/>
-  <arg name="particles" default="" doc="number of particles; empty: the params file's (10)"/>
+  <arg name="use_odom" default="unset" doc="true/false: use odometry; unset: the params file's (true)"/>
+  <arg name="particles" default="unset" doc="number of particles; unset: the params file's (10)"/>
   <arg name="params" default="$(find minor)/config/slam.yaml" doc="YAML file of node parameters"/>
   <arg name="record" default="false" doc="record the simulator's scan, tf, odom, ground truth and clock to a bag (not minor's outputs)"/>
   <arg name="bag_file" default="$(env HOME)/minor_run.bag" doc="where record writes"/>

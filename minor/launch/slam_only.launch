@@ -1,37 +1,37 @@
 <!-- PF-TinySLAM on a real robot or a bag: the slam node (named "minor", as in the
      report) and the report's static map -> map1 transform. No simulator.
-     Node parameters come from `params`; an argument left empty leaves the file's
+     Node parameters come from `params`; an argument left unset (or empty) leaves the file's
      value (or the node's default) alone, one given overrides it. -->
 <launch>
   <arg name="params" default="$(find minor)/config/slam.yaml" doc="YAML file of node parameters"/>
   <arg name="scan_topic" default="scan" doc="LaserScan topic to map from"/>
-  <arg name="base_frame" default="" doc="robot base frame (REP 105); empty: the params file's"/>
-  <arg name="odom_frame" default="" doc="odometry frame, map->odom is published; empty: the params file's"/>
-  <arg name="map_frame" default="" doc="frame of the map; empty: the params file's (map)"/>
-  <arg name="use_odom" default="" doc="true/false: use odometry from tf; empty: the params file's"/>
-  <arg name="particles" default="" doc="number of particles; empty: the params file's"/>
-  <arg name="seed" default="" doc="random seed; empty: the params file's"/>
-  <arg name="map_file" default="" doc="base path written by ~save_map; empty: the params file's (~/minor_map)"/>
-  <arg name="save_map_on_exit" default="" doc="true/false: save map and trajectory on shutdown; empty: the params file's"/>
-  <arg name="use_sim_time" default="" doc="true/false: set /use_sim_time (true for a bag played with --clock); empty: leave it"/>
+  <arg name="base_frame" default="unset" doc="robot base frame (REP 105); unset: the params file's"/>
+  <arg name="odom_frame" default="unset" doc="odometry frame, map->odom is published; unset: the params file's"/>
+  <arg name="map_frame" default="unset" doc="frame of the map; unset: the params file's (map)"/>
+  <arg name="use_odom" default="unset" doc="true/false: use odometry from tf; unset: the params file's"/>
+  <arg name="particles" default="unset" doc="number of particles; unset: the params file's"/>
+  <arg name="seed" default="unset" doc="random seed; unset: the params file's"/>
+  <arg name="map_file" default="unset" doc="base path written by ~save_map; unset: the params file's (~/minor_map)"/>
+  <arg name="save_map_on_exit" default="unset" doc="true/false: save map and trajectory on shutdown; unset: the params file's"/>
+  <arg name="use_sim_time" default="unset" doc="true/false: set /use_sim_time (true for a bag played with --clock); unset: leave it"/>
 
-  <param if="$(eval arg('use_sim_time') != '')" name="/use_sim_time" value="$(arg use_sim_time)"/>
+  <param if="$(eval arg('use_sim_time') not in ('', 'unset'))" name="/use_sim_time" value="$(arg use_sim_time)"/>
 
   <node pkg="minor" type="slam_node" name="minor" output="screen">
     <rosparam command="load" file="$(arg params)"/>
-    <param if="$(eval arg('base_frame') != '')" name="base_frame" value="$(arg base_frame)"/>
-    <param if="$(eval arg('odom_frame') != '')" name="odom_frame" value="$(arg odom_frame)"/>
-    <param if="$(eval arg('map_frame') != '')" name="map_frame" value="$(arg map_frame)"/>
-    <param if="$(eval arg('use_odom') != '')" name="use_odom" value="$(arg use_odom)"/>
-    <param if="$(eval arg('particles') != '')" name="particles" value="$(arg particles)"/>
-    <param if="$(eval arg('seed') != '')" name="seed" value="$(arg seed)"/>
-    <param if="$(eval arg('map_file') != '')" name="map_file" value="$(arg map_file)"/>
-    <param if="$(eval arg('save_map_on_exit') != '')" name="save_map_on_exit" value="$(arg save_map_on_exit)"/>
+    <param if="$(eval arg('base_frame') not in ('', 'unset'))" name="base_frame" value="$(arg base_frame)"/>
+    <param if="$(eval arg('odom_frame') not in ('', 'unset'))" name="odom_frame" value="$(arg odom_frame)"/>
+    <param if="$(eval arg('map_frame') not in ('', 'unset'))" name="map_frame" value="$(arg map_frame)"/>
+    <param if="$(eval arg('use_odom') not in ('', 'unset'))" name="use_odom" value="$(arg use_odom)"/>
+    <param if="$(eval arg('particles') not in ('', 'unset'))" name="particles" value="$(arg particles)"/>
+    <param if="$(eval arg('seed') not in ('', 'unset'))" name="seed" value="$(arg seed)"/>
+    <param if="$(eval arg('map_file') not in ('', 'unset'))" name="map_file" value="$(arg map_file)"/>
+    <param if="$(eval arg('save_map_on_exit') not in ('', 'unset'))" name="save_map_on_exit" value="$(arg save_map_on_exit)"/>
     <remap from="scan" to="$(arg scan_topic)"/>
   </node>
 
   <!-- The report's static map -> map1 transform (identity). -->
-  <arg name="map1_parent" value="$(eval arg('map_frame') or 'map')"/>
+  <arg name="map1_parent" value="$(eval 'map' if arg('map_frame') in ('', 'unset') else arg('map_frame'))"/>
   <node pkg="minor" type="static_transform" name="map_to_map1"
         args="0 0 0 0 0 0 $(arg map1_parent) map1"/>
 </launch>
