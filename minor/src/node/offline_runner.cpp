@@ -155,16 +155,16 @@ bool OfflineRunner::playBag(const std::string& path, const std::string& scan_top
 }
 
 void OfflineRunner::addTransform(const geometry_msgs::TransformStamped& t, bool is_static) {
-  if (!is_static) {
-    // tf2 keeps one transform per stamp and warns (TF_REPEATED_DATA) about the
-    // rest; a log that carries repeats loses nothing when they are left out here.
-    std::deque<ros::Time>& recent = recent_stamps_[t.child_frame_id];
-    if (std::find(recent.begin(), recent.end(), t.header.stamp) != recent.end())
+  // tf2 keeps one transform per frame and stamp and warns (TF_REPEATED_DATA) about
+  // the rest; a log that carries repeats (one on /tf and /tf_static, say) loses
+  // nothing when they are left out here. A static one sent again just replaces it.
+  std::deque<std::pair<ros::Time, bool>>& recent = recent_stamps_[t.child_frame_id];
+  for (const auto& [stamp, was_static] : recent)
+    if (stamp == t.header.stamp && !(was_static && is_static))
       return;
-    recent.push_back(t.header.stamp);
-    if (recent.size() > kRecentStamps)
-      recent.pop_front();
-  }
+  recent.emplace_back(t.header.stamp, is_static);
+  if (recent.size() > kRecentStamps)
+    recent.pop_front();
   try {
     tf_.setTransform(t, "bag", is_static);
   } catch (const std::exception&) {

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <tf2/buffer_core.h>
@@ -72,9 +73,9 @@ class OfflineRunner {
   size_t total_scans_ = 0;
   std::vector<std::string> startup_messages_;  // tf misses before the first processed scan
   int progress_tenths_ = 0;                    // the last 10 % step reported (kAuto off a terminal)
-  // The stamps recently inserted per child frame: tf2 warns about (and drops) a
-  // transform repeated at a stamp it holds, as some logs carry them.
-  std::map<std::string, std::deque<ros::Time>> recent_stamps_;
+  // The stamps recently inserted per child frame (and whether from /tf_static):
+  // tf2 warns about (and drops) a transform repeated at a stamp it holds.
+  std::map<std::string, std::deque<std::pair<ros::Time, bool>>> recent_stamps_;
   std::chrono::steady_clock::time_point start_, last_progress_;
 };
 
