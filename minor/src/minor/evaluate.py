@@ -11,6 +11,7 @@ import os
 import sys
 
 from minor.map_io import load_map
+from minor.map_metrics import map_quality
 from minor.relations import load_relations
 from minor.scores import evaluate, format_scores, headline
 from minor.run_anchor import (FIRST_SCAN_KEY, GROUND_TRUTH_TOPIC, first_scan_stamp,
@@ -156,6 +157,17 @@ def main(argv=None):
     if source:
         scores["map_to_world"] = {"pose": [float(v) for v in map_to_world],
                                   "source": source}
+    if "map" in scores and "ate" in scores and args.map_to_world is None:
+        # With a trajectory the map is compared in the frame that fits the whole
+        # trajectory (the ATE's SE(2) alignment), as the demo and the end-to-end
+        # tests do: one pose's heading error would turn the map about it.
+        aligned = [float(v) for v in scores["ate"]["alignment"]]
+        scores["map_first_scan"] = scores["map"]
+        scores["map"] = map_quality(est_map, gt_map, aligned,
+                                    tolerance_cells=args.tolerance_cells)
+        scores["map"]["map_to_world"] = aligned
+        print("map scored in the frame of the trajectory's SE(2) alignment: x %.3f m, "
+              "y %.3f m, yaw %.3f rad" % tuple(aligned))
     print(format_scores(scores))
     if "ate" in scores or "map" in scores:
         print("scores: %s" % headline(scores))

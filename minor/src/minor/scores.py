@@ -56,6 +56,8 @@ _LABELS = [
                                     ("recall", "recall", ""), ("f1", "F1", ""),
                                     ("free_agreement", "free agreement", ""),
                                     ("free_coverage", "free coverage", "")]),
+    ("map_first_scan", "Map, first-scan frame", [("precision", "precision", ""),
+                                                ("recall", "recall", ""), ("f1", "F1", "")]),
     ("relations", "Kuemmerle relations", [
         ("trans_mean_m", "translation mean", "m"),
         ("trans_std_m", "translation std", "m"),

@@ -143,3 +143,21 @@ def test_first_scan_before_the_truth_is_a_clear_error(tmp_path, capsys):
     assert main(["--bag", bag, "--map", est_yaml, "--gt-map", gt_yaml]) == 2
     assert "does not cover the first scan at 50.000 s" in capsys.readouterr().err
 
+
+
+def test_with_a_trajectory_the_map_is_compared_through_the_alignment(tmp_path, capsys):
+    bag, est_yaml, gt_yaml, est, frame = _run(tmp_path)
+    # The first pose alone is 0.1 rad off (the rest of the run is right): through
+    # it the map turns about the first pose; the fit to the whole run does not.
+    poses = est.poses.copy()
+    poses[0, 2] += 0.1
+    traj = str(tmp_path / "off" / "trajectory.csv")
+    save_csv(traj, Trajectory(est.t, poses))
+    out = tmp_path / "scores.json"
+    assert main(["--bag", bag, "--traj", traj, "--map", est_yaml, "--gt-map", gt_yaml,
+                 "--json", str(out)]) == 0
+    assert "the frame of the trajectory's SE(2) alignment" in capsys.readouterr().out
+    scores = json.loads(out.read_text())
+    assert scores["map"]["f1"] > 0.99
+    assert scores["map_first_scan"]["f1"] < 0.8
+    np.testing.assert_allclose(scores["map"]["map_to_world"], frame, atol=2e-3)
