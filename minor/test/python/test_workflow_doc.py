@@ -3,8 +3,9 @@ docs/record_replay_evaluate.md, run as it is written there: the commands are
 read from the page's marked block, only /tmp is moved into this test's own
 folder, and every roslaunch gets a master on a free port of its own. The scores
 the two evaluate lines print must be good ones (ATE <= 0.05 m, F1 >= 0.90 for
-the live replay and for slam_offline), and the logs of the replay and of
-slam_offline must hold no warning or error: a healthy run is quiet.
+the live replay and for slam_offline), and the logs of the simulated run, of
+its replay and of slam_offline must hold no warning or error: a healthy run is
+quiet.
 
 It drives a whole lap of the simulated world in real time and replays it, so it
 takes some minutes.
@@ -182,8 +183,10 @@ def test_slam_offline_is_quiet_on_a_healthy_run(workflow):
     assert not _alarms(stderr), stderr
 
 
-def test_live_replay_is_quiet_on_a_healthy_run(workflow):
-    with open(workflow["logs"]["bag.launch"], errors="replace") as f:
+@pytest.mark.parametrize("launch", ["slam.launch", "bag.launch"])
+def test_the_launches_are_quiet_on_a_healthy_run(workflow, launch):
+    """The simulated run (step 1) and its live replay (step 2), shutdown included."""
+    with open(workflow["logs"][launch], errors="replace") as f:
         alarms = _alarms(f.read())
     assert not alarms, "\n".join(alarms)
 
