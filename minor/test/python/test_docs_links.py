@@ -22,8 +22,6 @@ README_MAX_LINES = 200
 PENDING_PAGES = {
     "docs/on_your_robot.md",
     "docs/localization.md",
-    "docs/record_replay_evaluate.md",
-    "docs/offline.md",
 }
 
 FENCE = re.compile(r"^\s*(```|~~~)")
