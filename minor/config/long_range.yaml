@@ -2,6 +2,11 @@
 # 30-80 m), e.g. the Radish ACES and FR079 logs:
 #   slam_offline --params minor/config/long_range.yaml --bag ...
 #   roslaunch minor slam_only.launch params:=$(rospack find minor)/config/long_range.yaml
+# Sensor: SICK LMS291; range 0.1-80 m; field of view 180 deg; 181 beams; 75 Hz;
+#   1 deg steps; 30 m at 10 % reflectivity; statistical error 1 sigma = 10 mm.
+# Source: SICK LMS291 data sheet (range_min assumed). Driver: your SICK driver
+# (sicktoolbox_wrapper for the LMS2xx, sick_scan for newer ones).
+# Simulated by sim.launch lidar:=long_range; robot.launch lidar:=long_range.
 # Parameters not listed keep the LDS-01 defaults of config/slam.yaml.
 # With loop closure on, 8 particles updating every 0.1 m / 0.1 rad beat 12 every
 # 0.2 m on both logs (ACES median 0.0386 -> 0.036 m) inside the speed bar of
@@ -17,3 +22,4 @@ particles: 8
 # A 50 m laser sees the corridor 5-10 m back anyway: searching it only adds closures
 # (the synthetic building: 204 accepted, 46 filter corrections with 5 m).
 loop_min_travel: 10.0
+scan_queue_size: 150  # 2 s of scans at 75 Hz (live only), for the burst a tf wait releases

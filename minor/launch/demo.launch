@@ -3,6 +3,7 @@
 <launch>
   <arg name="world" default="turtlebot3_world" doc="simulated world (see sim.launch)"/>
   <arg name="out" default="$(env HOME)/minor_demo" doc="output folder"/>
+  <arg name="lidar" default="lds01" doc="simulated lidar profile (see sim.launch); pair it with params:=its config file"/>
   <arg name="particles" default="" doc="number of particles; empty: the params file's (10)"/>
   <arg name="use_odom" default="" doc="true/false: use odometry; empty: the params file's (true)"/>
   <arg name="speed" default="3.0" doc="simulated seconds per wall second"/>
@@ -19,6 +20,7 @@
 
   <include file="$(find minor)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
+    <arg name="lidar" value="$(arg lidar)"/>
     <arg name="use_sim_time" value="true"/>
     <arg name="speed" value="$(arg speed)"/>
     <arg name="seed" value="$(arg seed)"/>

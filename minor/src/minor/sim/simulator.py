@@ -1,4 +1,4 @@
-"""The fixed-step simulation: burger + wheel odometry + LDS-01 in a World.
+"""The fixed-step simulation: burger + wheel odometry + a lidar in a World.
 
 Time is counted in whole physics steps (t = k / rate) so it never drifts.
 Scan n starts at n / scan_rate; its beam i is measured at
@@ -6,16 +6,21 @@ stamp + i * time_increment from the laser pose at that instant (poses are
 interpolated between physics steps), and the scan is handed out by the step
 that reaches the end of its turn, stamped with its first beam's time, as
 sensor_msgs/LaserScan wants.
+
+teleport() moves the robot without the wheels knowing (a kidnap): the true
+pose jumps, the odometry does not.
 """
 
+import math
 from collections import deque
 from dataclasses import dataclass
-from typing import Optional
+from typing import Optional, Tuple
 
 import numpy as np
 
 from . import raycast
-from .lds01 import LDS01, LDS01Config
+from .lds01 import LDS01Config
+from .lidars import Lidar
 from .robot import (FOOTPRINT_RADIUS, LASER_X, MAX_ANGULAR_ACCEL, MAX_LINEAR_ACCEL,
                     Burger, WheelOdometry)
 
@@ -25,7 +30,7 @@ MIN_RATE = 50.0   # Hz: slower physics would let the footprint jump into walls
 @dataclass
 class Scan:
     stamp: float            # s, time of the first beam
-    ranges: np.ndarray      # (360,) float32
+    ranges: np.ndarray      # (beams,) float32
     angle_min: float
     angle_max: float
     angle_increment: float
@@ -44,23 +49,29 @@ class SimConfig:
     max_linear_accel: float = MAX_LINEAR_ACCEL
     max_angular_accel: float = MAX_ANGULAR_ACCEL
     seed: Optional[int] = None          # None: a fresh random seed
+    start: Optional[Tuple[float, float, float]] = None   # x, y, yaw; None: the world's
 
 
 class Simulator:
     """Step it at a fixed rate; it returns the scans completed by each step."""
 
     def __init__(self, world, config=None, lidar=LDS01Config()):
+        """lidar: a lidars.LidarConfig (any profile), or None for no lidar."""
         self.world = world
         self.config = config or SimConfig()
         if not self.config.rate >= MIN_RATE:
             raise ValueError("physics rate must be >= %g Hz" % MIN_RATE)
         self.dt = 1.0 / self.config.rate
         rng = np.random.default_rng(self.config.seed)
-        self.robot = Burger(world.start, self.config.cmd_vel_timeout,
+        start = world.start
+        if self.config.start is not None:
+            start = self.config.start
+            self._check_free(start)
+        self.robot = Burger(start, self.config.cmd_vel_timeout,
                             self.config.max_linear_accel, self.config.max_angular_accel)
         self.odom = WheelOdometry(self.config.odom_noise_trans, self.config.odom_noise_rot,
                                   rng=np.random.default_rng(rng.integers(2 ** 63)))
-        self.lidar = LDS01(lidar, rng=np.random.default_rng(rng.integers(2 ** 63))) \
+        self.lidar = Lidar(lidar, rng=np.random.default_rng(rng.integers(2 ** 63))) \
             if lidar is not None else None
         self.steps = 0
         self.collisions = 0          # number of times a contact began
@@ -84,6 +95,26 @@ class Simulator:
     def _record(self):
         r = self.robot
         self._history.append((self.time, r.x, r.y, r.yaw))
+
+    def _check_free(self, pose):
+        x, y, yaw = (float(v) for v in pose)
+        if not all(math.isfinite(v) for v in (x, y, yaw)):
+            raise ValueError("pose (%r, %r, %r) is not finite" % (x, y, yaw))
+        if self.world.collides(x, y, FOOTPRINT_RADIUS):
+            raise ValueError("pose (%.2f, %.2f) puts the footprint into an obstacle" % (x, y))
+
+    def teleport(self, x, y, yaw):
+        """Put the robot at (x, y, yaw) in the world frame, at rest, unseen by the
+        odometry. ValueError (and nothing moved) if the pose is not free."""
+        self._check_free((x, y, yaw))
+        r = self.robot
+        r.x, r.y, r.yaw = float(x), float(y), float(yaw)
+        r.v = r.w = 0.0
+        self.in_collision = False
+        # Beams still to be cast are cast from the new pose (no interpolation
+        # across the jump).
+        self._history.clear()
+        self._record()
 
     def _collides(self, x, y):
         return self.world.collides(x, y, FOOTPRINT_RADIUS)
