@@ -112,9 +112,11 @@ catkin_install_python(PROGRAMS
   scripts/demo_recorder
   scripts/benchmark_sim
   scripts/benchmark_worlds
+  scripts/check_robot
   scripts/evaluate
   scripts/in_terminal
   scripts/make_world_maps
+  scripts/run_driver
   scripts/serve_map
   scripts/sim_node
   scripts/static_transform
