@@ -30,7 +30,7 @@ BEAMS_TOLERANCE = 0.10      # share of the profile's beam count
 RANGE_TOLERANCE = 0.25      # share of the profile's range_max
 FOV_TOLERANCE = math.radians(10.0)
 MIN_VALID_SHARE = 0.2       # fewer valid readings than this: blocked or wrong limits
-MAX_STAMP_AGE = 1.0         # s between a scan's stamp and its arrival
+MAX_STAMP_AGE = 1.0         # s between a scan's end (stamp + scan_time) and its arrival
 LEVEL_TOLERANCE = 0.05      # rad of roll or pitch off 0 / pi before a laser is tilted
 
 
@@ -83,10 +83,11 @@ def check_scans(samples: List[ScanSample], topic: str, lidar: str, listened: flo
     prof = PROFILES[lidar]
     if not samples:
         if other_scan_topics:
+            # A driver's own topic is called scan: suggest that one first.
+            best = sorted(other_scan_topics, key=lambda t: t.rsplit("/", 1)[-1] != "scan")[0]
             return [Finding(ERROR, "no LaserScan on %s in %.0f s, but %s publish(es) one: "
                             "remap it (robot.launch scan_topic:=%s, check_robot --scan-topic %s)"
-                            % (topic, listened, ", ".join(other_scan_topics),
-                               other_scan_topics[0], other_scan_topics[0]))]
+                            % (topic, listened, ", ".join(other_scan_topics), best, best))]
         return [Finding(ERROR, "no LaserScan on %s in %.0f s and none on any topic: start the "
                         "laser's driver, %s, or robot.launch lidar:=%s" %
                         (topic, listened, driver_advice(lidar), lidar))]
@@ -114,7 +115,8 @@ def check_scans(samples: List[ScanSample], topic: str, lidar: str, listened: flo
                            % (topic, ", ".join(frames))))
     else:
         out.append(Finding(OK, "scans are in frame %s" % frames[0]))
-    age = last.received - last.stamp
+    # A scan is stamped at its first beam and complete one turn later.
+    age = last.received - last.stamp - max(last.scan_time, 0.0)
     if abs(age) > MAX_STAMP_AGE:
         out.append(Finding(WARN, "scans arrive %.1f s %s their stamp: synchronise the clocks of "
                            "the laser's computer and this one (chrony), or set /use_sim_time "
