@@ -68,7 +68,8 @@ class ScanSample:
         """Share of beams that are hits the REP 117 way."""
         if not self.ranges:
             return 0.0
-        n = sum(1 for r in self.ranges if math.isfinite(r) and self.range_min <= r <= self.range_max)
+        n = sum(1 for r in self.ranges
+                if math.isfinite(r) and self.range_min <= r <= self.range_max)
         return n / len(self.ranges)
 
 
@@ -134,7 +135,8 @@ def check_scans(samples: List[ScanSample], topic: str, lidar: str, listened: flo
                            "params" % (end, last.angle_max)))
     if abs(n - prof.beams) > BEAMS_TOLERANCE * prof.beams:
         out.append(Finding(WARN, "%d beams a scan, the %s profile expects %d: pick the matching "
-                           "lidar:= (or the driver's resolution settings)" % (n, lidar, prof.beams)))
+                           "lidar:= (or the driver's resolution settings)"
+                           % (n, lidar, prof.beams)))
     full_turn = abs(n * abs(inc) - 2 * math.pi) < abs(inc)
     fov = 2 * math.pi if full_turn else abs(inc) * (n - 1)
     if abs(fov - prof.fov) > FOV_TOLERANCE:

@@ -1,10 +1,12 @@
-"""Stage-free TurtleBot3 burger simulator with an LDS-01 lidar (no ROS imports).
+"""Stage-free TurtleBot3 burger simulator with an emulated lidar (no ROS imports).
 
 One concept per module:
   world      world files (YAML) -> validated geometry; ground-truth map rasteriser
   raycast    vectorised ray casting against segments and circles
   robot      burger constants, differential-drive kinematics, wheel odometry
-  lds01      the LDS-01 lidar model (beam geometry, range noise, no-echo)
+  lidars     the lidar profiles (data-sheet figures) and their model: beam geometry,
+             rate, range noise, dropouts, no-echo
+  lds01      the LDS-01 profile under its historical names
   simulator  the fixed-step simulation tying them together (what sim_node runs)
   autodrive  a route follower for headless runs and tests
 

@@ -20,7 +20,7 @@ the real driver reports them ("zero") or +inf as Gazebo's ray sensor does
 from dataclasses import dataclass
 
 from . import lidars
-from .lidars import ANGLE_CONVENTIONS, NO_ECHO, Lidar, LidarConfig  # noqa: F401
+from .lidars import ANGLE_CONVENTIONS, NO_ECHO, Lidar, LidarConfig  # noqa: F401 (re-exported)
 
 PROFILE = lidars.PROFILES["lds01"]
 BEAMS = PROFILE.beams
