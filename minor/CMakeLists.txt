@@ -60,6 +60,8 @@ add_library(${PROJECT_NAME}_core
   src/core/resampler.cpp
   src/core/scan_matcher.cpp
   src/core/sensor_model.cpp
+  src/core/submap_builder.cpp
+  src/core/submap_cache.cpp
   src/core/thread_pool.cpp
   src/core/trajectory_map.cpp
 )

@@ -7,7 +7,6 @@
 #pragma once
 
 #include <array>
-#include <list>
 #include <memory>
 #include <vector>
 
@@ -18,6 +17,9 @@
 #include "minor/occupancy_grid.h"
 #include "minor/pose2d.h"
 #include "minor/render_grid.h"
+#include "minor/scan_matcher.h"
+#include "minor/submap_builder.h"
+#include "minor/submap_cache.h"
 #include "minor/trajectory_map.h"
 
 namespace minor {
@@ -100,6 +102,24 @@ struct LoopStats {
   void accumulate(const LoopStats& later);
 };
 
+/// Where a scan's search may look in each old submap.
+struct LoopCandidate {
+  int submap = 0;
+  double distance = 0.0;   // m from the scan's node to the submap's nearest node
+  double uncertain = 0.0;  // m of path from the scan to the submap without a tie
+};
+
+/// What became of one candidate (the stats count each kind).
+enum class LoopVerdict {
+  kAccepted,    // a full closure
+  kPartial,     // a closure that ties across a corridor and in heading only
+  kLowScore,    // nothing in the window scored min_score
+  kOnEdge,      // the best match stayed on the edge of the widest window
+  kLowOverlap,  // too few of the scan's points fell where the submap has seen
+  kAmbiguous,   // another pose fits nearly as well, beyond a valley
+  kUnpinned,    // the match pins the scan in no direction of the plane
+};
+
 class LoopCloser {
  public:
   LoopCloser(const LoopClosureOptions& options, const MapUpdateOptions& map, double resolution);
@@ -117,36 +137,96 @@ class LoopCloser {
   bool optimize(const std::vector<LoopNode>& nodes, std::vector<LoopClosure>* closures,
                 std::vector<Pose2D>* poses, LoopStats* stats) const;
 
-  /// Submap `s` (nodes s * submap_size ...) in the frame of its first node: the
-  /// likelihood field of its hits, as a grid whose cells are 0 on a hit and rise to
-  /// unknown a few centimetres away (what the search and the refinement match
-  /// against), and the counts of its rays (what it has seen).
-  struct Submap {
-    OccupancyGrid field;
-    RenderGrid reach;
-  };
+  /// Submap `s` (nodes s * submap_size ...) in the frame of its first node.
   Submap buildSubmap(const std::vector<LoopNode>& nodes, int s) const;
 
  private:
-  struct Cached {
-    int submap;
-    std::vector<Pose2D> built_from;  // the nodes' poses in the anchor's frame
-    Submap grids;
-    std::unique_ptr<MatchGrid> match;
-  };
-  const Cached& submap(const std::vector<LoopNode>& nodes, int s, LoopStats* stats);
+  /// The search of node `j`'s scan (its `points`) on one candidate, and the
+  /// verification of its best match: the closure in `*closure` unless refused.
+  LoopVerdict closeOn(const std::vector<LoopNode>& nodes, int j, const std::vector<Point2D>& points,
+                      const LoopCandidate& c, const CachedSubmap& sub, LoopClosure* closure) const;
 
   LoopClosureOptions options_;
   MapUpdateOptions map_;
   double resolution_;
-  std::list<Cached> cache_;  // most recently used first
+  SubmapCache cache_;
 };
 
-/// The points of a kept scan within `max_range` of the laser, at least
-/// `spacing` apart (base frame).
-std::vector<Point2D> scanPointsWithin(const CompactScan& scan, double max_range, double spacing);
+// The steps of the search, in the order it takes them; each can be run alone.
 
-/// A kept scan as the map update takes it.
-ScanPoints toScanPoints(const CompactScan& scan);
+/// The path length along the history at every node, from node 0 (m).
+std::vector<double> pathLengths(const std::vector<LoopNode>& nodes);
+
+/// The uncertainty accumulated on the way from node `j` to every node, as metres
+/// of path without a tie: Dijkstra over the sequential steps (`along`, from
+/// pathLengths) and the closures accepted so far, short cuts whose own
+/// uncertainty is worth a few centimetres of drift at `growth_xy` m per m.
+/// Infinite for nodes out of reach.
+std::vector<double> pathUncertainty(const std::vector<double>& along,
+                                    const std::vector<LoopClosure>& closures, int j,
+                                    double growth_xy);
+
+/// The search window around `centre` for a path of `uncertain` m without a tie:
+/// half-widths grown by growth_xy and growth_theta per metre, within their bounds.
+WindowSearch searchWindowFor(const LoopClosureOptions& options, const Pose2D& centre,
+                             double uncertain);
+
+/// How far the scan's points reach from its laser (m).
+double scanReach(const std::vector<Point2D>& points, const CompactScan& scan);
+
+/// The submaps node `j`'s scan is searched against: complete ones, at least
+/// min_travel back along the path, whose nearest node lies within the search
+/// window plus the scan's `reach` of the scan's node; the max_candidates
+/// nearest, nearest first.
+std::vector<LoopCandidate> selectCandidates(const std::vector<LoopNode>& nodes, int j,
+                                            const std::vector<double>& along,
+                                            const std::vector<double>& uncertainty, double reach,
+                                            const LoopClosureOptions& options);
+
+/// True when `m` lies in the outer share of `window` (beyond 80 % of a half-width).
+bool onWindowEdge(const WindowMatch& m, const WindowSearch& window);
+
+/// searchWindow, with the window doubled (up to max_xy and max_theta) while the
+/// best match lies on its edge: such an optimum may be the slope of one outside
+/// it. `*window` ends as the last window searched.
+WindowMatch searchWidening(const MatchGrid& grid, const std::vector<Point2D>& points, double max_xy,
+                           double max_theta, WindowSearch* window);
+
+/// The best match refined below the search grid's cell and step, on the submap's
+/// field itself; `seed` makes the refinement's draws repeatable.
+MatchResult refineMatch(const OccupancyGrid& field, const std::vector<Point2D>& points,
+                        const Pose2D& start, uint64_t seed);
+
+/// The share of `points`, placed at `pose`, in cells the submap's rays reached.
+double overlapShare(const RenderGrid& reach, const std::vector<Point2D>& points,
+                    const Pose2D& pose);
+
+/// Another pose in `window`, away from `best` (0.3 m or three cells, 0.1 rad),
+/// scoring at least `ambiguity` of it with a valley between them: aliasing (two
+/// alike rooms, a corridor's repeated doors). A second pose on the same ridge is
+/// not another place: the match is only weak that way.
+bool isAmbiguous(const MatchGrid& grid, const std::vector<Point2D>& points,
+                 const WindowSearch& window, const WindowMatch& best, double ambiguity);
+
+/// The information of a match at `pose` on `field`: the curvature of its cost at
+/// the given temperature, bounded (3 mm to 3 m standard deviations).
+Eigen::Matrix3d matchInformation(const OccupancyGrid& field, const std::vector<Point2D>& points,
+                                 const Pose2D& pose, double temperature);
+
+/// What `closure`'s information ties. A scan that pins its pose in no direction
+/// of the plane (to 0.1 m) ties nothing: kUnpinned. One pinned across but not
+/// along (a corridor) ties only across and in heading: the weak direction's
+/// information drops to the floor and the measurement takes `guess`'s place
+/// along it (the graph's own guess, so that the closure pulls the graph nowhere
+/// along the ridge); kPartial, and closure->partial set. Otherwise kAccepted.
+LoopVerdict tiePinnedDirections(const Pose2D& guess, LoopClosure* closure);
+
+/// The closures of node `j` to several submaps that agree on where it is (0.2 m,
+/// 0.05 rad): the one that moves it least is trusted, full closures before
+/// partial ones, whose correction along their corridor is arbitrary and is
+/// compared in heading only. `*disagreeing` counts the ones dropped.
+std::vector<LoopClosure> agreeingClosures(std::vector<LoopClosure> found,
+                                          const std::vector<LoopNode>& nodes, int j,
+                                          size_t* disagreeing);
 
 }  // namespace minor

@@ -136,7 +136,7 @@ TEST(LoopCloser, FindsAHalfMetreTenDegreeOffset) {
   LoopClosureOptions o;
   o.submap_size = 30;
   LoopCloser closer(o, MapUpdateOptions(), 0.05);
-  const LoopCloser::Submap sub = closer.buildSubmap(nodes, 0);
+  const Submap sub = closer.buildSubmap(nodes, 0);
   MatchGrid grid(sub.field, 7);
 
   const Pose2D truth(1.0, 1.5, 0.3);  // in the submap's (node 0's) frame
