@@ -1,14 +1,14 @@
-// Issue 15: the pose graph, the closure search and its verification.
+// The closure search, its steps and their verification.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "loop_worlds.h"
+#include "match_pattern.h"
 #include "minor/branch_and_bound.h"
 #include "minor/loop_closer.h"
 #include "minor/map_update.h"
 #include "minor/mapper.h"
-#include "minor/pose_graph.h"
-#include "synthetic_world.h"
 
 using namespace minor;
 
@@ -18,107 +18,7 @@ double angleDeg(double a) {
   return std::abs(normalizeAngle(a)) * 180.0 / kPi;
 }
 
-// A 9 m x 7 m furnished room (the gtests' house).
-SyntheticWorld furnishedRoom(double ox = 0.0) {
-  SyntheticWorld w;
-  w.addPolygon({{ox - 4.0, -3.0}, {ox + 5.0, -3.0}, {ox + 5.0, 4.0}, {ox - 4.0, 4.0}});
-  w.addBox(ox + 0.5, 0.5, 0.6, 0.4);
-  w.addBox(ox - 2.5, 2.5, 0.3, 0.3);
-  w.addBox(ox + 3.5, -1.8, 0.4, 0.3);
-  w.addSegment({ox - 4.0, 1.0}, {ox - 2.8, 1.0});
-  return w;
-}
-
-std::shared_ptr<const CompactScan> keep(const SyntheticWorld& w, const Pose2D& pose, Rng* rng,
-                                        double range = 8.0) {
-  ScanPoints pts;
-  ScanOptions so;
-  so.no_return_clear_range = 1.0;
-  EXPECT_EQ(convertScan(w.scan(pose, 360, -kPi, kPi / 180, 0.12, range, 0.01, rng), LaserMount(),
-                        so, &pts),
-            ScanStatus::kOk);
-  return std::make_shared<const CompactScan>(compactScan(pts));
-}
-
 }  // namespace
-
-// A square loop of 40 one-metre steps whose first guess drifts (odometry 3 %
-// long and turning 2 degrees too far at each corner), with precise steps and one
-// closure from the last node to the first: after optimisation every node is
-// within 1 cm and 0.5 degrees of the truth.
-TEST(PoseGraph, ASquareLoopWithDriftingOdometryClosesToTheTruth) {
-  std::vector<Pose2D> truth = {Pose2D()};
-  for (int side = 0; side < 4; ++side)
-    for (int k = 0; k < 10; ++k)
-      truth.push_back(truth.back().compose(Pose2D(1.0, 0.0, k == 9 ? kPi / 2 : 0.0)));
-  Rng rng(2);
-  PoseGraph g;
-  Pose2D guess;
-  g.addNode(guess);
-  for (size_t i = 1; i < truth.size(); ++i) {
-    const Pose2D step = truth[i - 1].between(truth[i]);
-    guess = guess.compose(Pose2D(step.x * 1.03, step.y, step.theta * 1.02 + 0.002));
-    g.addNode(guess);
-    PoseGraphEdge e;
-    e.from = static_cast<int>(i - 1);
-    e.to = static_cast<int>(i);
-    e.measurement = Pose2D(step.x + rng.normal(0.0005), step.y + rng.normal(0.0005),
-                           step.theta + rng.normal(0.0001));
-    e.information = Eigen::Vector3d(1e6, 1e6, 4e6).asDiagonal();
-    g.addEdge(e);
-  }
-  const Pose2D off = truth.back();
-  EXPECT_GT(std::hypot(guess.x - off.x, guess.y - off.y), 1.0) << "the first guess must drift";
-  PoseGraphEdge closure;
-  closure.from = static_cast<int>(truth.size()) - 1;
-  closure.to = 0;
-  closure.measurement = truth.back().between(truth.front());
-  closure.information = Eigen::Vector3d(1e6, 1e6, 4e6).asDiagonal();
-  closure.kind = PoseGraphEdge::Kind::kClosure;
-  g.addEdge(closure);
-  ASSERT_TRUE(g.optimize(OptimizeOptions()).ok);
-  for (size_t i = 0; i < truth.size(); ++i) {
-    const Pose2D& p = g.poses()[i];
-    EXPECT_LT(std::hypot(p.x - truth[i].x, p.y - truth[i].y), 0.01) << "node " << i;
-    EXPECT_LT(angleDeg(p.theta - truth[i].theta), 0.5) << "node " << i;
-  }
-  EXPECT_LT(g.residual(g.edges().back()), 3.0);
-}
-
-// A closure that contradicts the rest is held back by the robust loss (it pulls
-// less than a plain one would), and shows as a large residual.
-TEST(PoseGraph, AWrongClosureShowsAsALargeResidual) {
-  auto build = [](PoseGraphEdge::Kind kind) {
-    PoseGraph g;
-    for (int i = 0; i <= 10; ++i)
-      g.addNode(Pose2D(i * 1.0, 0.0, 0.0));
-    for (int i = 1; i <= 10; ++i) {
-      PoseGraphEdge e;
-      e.from = i - 1;
-      e.to = i;
-      e.measurement = Pose2D(1.0, 0.0, 0.0);
-      e.information = Eigen::Vector3d(1e4, 1e4, 1e4).asDiagonal();
-      g.addEdge(e);
-    }
-    PoseGraphEdge wrong;
-    wrong.from = 0;
-    wrong.to = 10;
-    wrong.measurement = Pose2D(8.0, 1.5, 0.3);  // the chain says (10, 0, 0)
-    wrong.information = Eigen::Vector3d(1e4, 1e4, 1e4).asDiagonal();
-    wrong.kind = kind;
-    g.addEdge(wrong);
-    EXPECT_TRUE(g.optimize(OptimizeOptions()).ok);
-    return g;
-  };
-  const PoseGraph robust = build(PoseGraphEdge::Kind::kClosure);
-  const PoseGraph plain = build(PoseGraphEdge::Kind::kSequential);
-  auto moved = [](const PoseGraph& g) {
-    return std::hypot(g.poses()[10].x - 10.0, g.poses()[10].y);
-  };
-  EXPECT_GT(robust.residual(robust.edges().back()), 10.0);
-  EXPECT_LT(moved(robust), 0.75 * moved(plain))
-      << "robust " << moved(robust) << " m, plain " << moved(plain) << " m";
-}
 
 // The search finds a scan 0.5 m and 10 degrees away from where it was expected,
 // on a submap of a room, to a cell and a step; the loop closer refines it to
@@ -240,81 +140,6 @@ TEST(LoopCloser, AFeaturelessCorridorTiesOnlyAcrossIt) {
   }
 }
 
-namespace {
-
-// Two identical rooms 16 m apart, joined by a corridor between their doors.
-SyntheticWorld twoRooms() {
-  SyntheticWorld w;
-  for (double ox : {0.0, 16.0}) {
-    w.addSegment({ox, 0.0}, {ox + 8.0, 0.0});
-    w.addSegment({ox, 0.0}, {ox, 6.0});
-    w.addSegment({ox, 6.0}, {ox + 8.0, 6.0});
-    w.addSegment({ox + 8.0, 0.0}, {ox + 8.0, 2.5});  // the door is (2.5, 3.5) on x = ox + 8
-    w.addSegment({ox + 8.0, 3.5}, {ox + 8.0, 6.0});
-    w.addBox(ox + 2.0, 4.5, 0.3, 0.3);
-    w.addBox(ox + 5.5, 1.5, 0.5, 0.2);
-  }
-  w.addSegment({8.0, 2.5}, {16.0, 2.5});
-  w.addSegment({8.0, 3.5}, {16.0, 3.5});
-  return w;
-}
-
-// A few particles, a 5 m loop travel: what the two-room runs below share.
-SlamOptions twoRoomsOptions() {
-  SlamOptions o;
-  o.particles = 3;
-  o.threads = 2;
-  o.scan.match_point_spacing = 0.05;
-  o.scan.no_return_clear_range = 2.0;
-  o.loop.min_travel = 5.0;
-  return o;
-}
-
-// Drives a loop around room A, along the corridor, and a loop around room B
-// (twice, so that B closes its own loop), feeding a Mapper; returns it.
-std::unique_ptr<Mapper> driveTwoRooms(const SlamOptions& o, bool live = false,
-                                      Pose2D* map_to_odom_before_finish = nullptr) {
-  const SyntheticWorld w = twoRooms();
-  auto m = std::make_unique<Mapper>(o, live);
-  Rng rng(9);
-  Pose2D truth(1.5, 1.5, 0.0), odom;
-  double stamp = 0.0;
-  auto step = [&](const Pose2D& motion) {
-    truth = truth.compose(motion);
-    odom = odom.compose(Pose2D(motion.x * 1.01 + rng.normal(0.002), rng.normal(0.001),
-                               motion.theta * 1.01 + rng.normal(0.002)));
-    ScanInput in{stamp += 0.2, {}, odom};
-    convertScan(w.scan(truth, 360, -kPi, kPi / 180, 0.12, 8.0, 0.01, &rng), LaserMount(), o.scan,
-                &in.points);
-    m->addScan(std::move(in));
-  };
-  auto goTo = [&](double x, double y) {
-    const double turn = normalizeAngle(std::atan2(y - truth.y, x - truth.x) - truth.theta);
-    for (int k = 0; k < 10; ++k)
-      step(Pose2D(0.0, 0.0, turn / 10));
-    const double d = std::hypot(x - truth.x, y - truth.y);
-    for (int k = 0; k < static_cast<int>(d / 0.05); ++k)
-      step(Pose2D(0.05, 0.0, 0.0));
-  };
-  for (double ox : {0.0, 16.0}) {
-    for (int lap = 0; lap < (ox > 0 ? 2 : 1); ++lap) {
-      goTo(ox + 6.5, 1.0);
-      goTo(ox + 6.5, 5.0);
-      goTo(ox + 1.0, 5.0);
-      goTo(ox + 1.0, 1.0);
-    }
-    goTo(ox + 7.0, 3.0);
-    if (ox == 0.0)
-      goTo(17.5, 3.0);
-  }
-  if (map_to_odom_before_finish)
-    *map_to_odom_before_finish = m->mapToOdom();
-  m->finish();
-  return m;
-}
-
-}  // namespace
-
 // Two identical rooms: a scan in room B fits room A's submaps as well as B's own.
 // The search window comes from the uncertainty accumulated along the path, which
 // keeps A out of reach, and a closure that slipped through would disagree with
@@ -344,35 +169,294 @@ TEST(LoopCloser, TwoIdenticalRoomsAreNeverClosedOntoEachOther) {
   EXPECT_GE(within, 1u) << "no closure at all: the search itself is not working";
 }
 
-// The live node's ~save_map finishes the run as slam_offline does: a last search
-// and an optimisation of the whole graph, awaited. With no search during the run
-// (so that nothing depends on when a live result came), the live and the offline
-// runs end on the same closures, trajectory and map->odom, and map->odom moved
-// with the correction.
-TEST(LoopBackEnd, SavingALiveMapClosesTheLoopAsOfflineDoes) {
-  SlamOptions o = twoRoomsOptions();
-  o.loop.search_interval = 1000000;  // the final search only
-  Pose2D live_before;
-  const auto live = driveTwoRooms(o, true, &live_before);
-  const auto offline = driveTwoRooms(o, false);
-  const LoopStats ls = live->loopStats();
-  EXPECT_EQ(ls.searches, 1u);
-  ASSERT_GE(ls.accepted, 1u) << "the final search found nothing: the test shows nothing";
-  EXPECT_GE(ls.corrections, 1u);
-  EXPECT_EQ(ls.accepted, offline->loopStats().accepted);
-  const auto a = live->filter().bestTrajectory(), b = offline->filter().bestTrajectory();
-  ASSERT_EQ(a.size(), b.size());
-  for (size_t i = 0; i < a.size(); ++i) {
-    EXPECT_DOUBLE_EQ(a[i].pose.x, b[i].pose.x) << "update " << i;
-    EXPECT_DOUBLE_EQ(a[i].pose.y, b[i].pose.y) << "update " << i;
-    EXPECT_DOUBLE_EQ(a[i].pose.theta, b[i].pose.theta) << "update " << i;
+namespace {
+
+std::vector<LoopNode> nodesAt(const std::vector<Pose2D>& poses) {
+  std::vector<LoopNode> nodes;
+  for (const Pose2D& p : poses) {
+    LoopNode n;
+    n.pose = p;
+    nodes.push_back(n);
   }
-  EXPECT_DOUBLE_EQ(live->mapToOdom().x, offline->mapToOdom().x);
-  EXPECT_DOUBLE_EQ(live->mapToOdom().y, offline->mapToOdom().y);
-  EXPECT_DOUBLE_EQ(live->mapToOdom().theta, offline->mapToOdom().theta);
-  const Pose2D moved = live_before.between(live->mapToOdom());
-  EXPECT_GT(std::hypot(moved.x, moved.y) + std::abs(moved.theta), 1e-4)
-      << "map->odom did not follow the correction";
+  return nodes;
+}
+
+LoopClosure closureBetween(int from, int to) {
+  LoopClosure c;
+  c.from = from;
+  c.to = to;
+  return c;
+}
+
+}  // namespace
+
+TEST(LoopSearchSteps, PathLengthsAddTheSteps) {
+  const auto along =
+      pathLengths(nodesAt({Pose2D(), Pose2D(3, 4, 1), Pose2D(3, 4, 2), Pose2D(6, 8, 0)}));
+  ASSERT_EQ(along.size(), 4u);
+  EXPECT_DOUBLE_EQ(along[0], 0.0);
+  EXPECT_DOUBLE_EQ(along[1], 5.0);
+  EXPECT_DOUBLE_EQ(along[2], 5.0);  // a turn on the spot travels nothing
+  EXPECT_DOUBLE_EQ(along[3], 10.0);
+  EXPECT_TRUE(pathLengths({}).empty());
+}
+
+// Without closures the uncertainty is the path back; an accepted closure is a
+// short cut worth 5 cm of drift (1 m of path at 5 cm per m); partial and
+// disabled closures, and ones to nodes not yet there, are no short cut.
+TEST(LoopSearchSteps, PathUncertaintyFollowsThePathAndItsShortCuts) {
+  std::vector<double> along;
+  for (int i = 0; i <= 10; ++i)
+    along.push_back(i);
+  const auto plain = pathUncertainty(along, {}, 10, 0.05);
+  for (int i = 0; i <= 10; ++i)
+    EXPECT_DOUBLE_EQ(plain[static_cast<size_t>(i)], 10.0 - i) << i;
+  const auto tied = pathUncertainty(along, {closureBetween(0, 10)}, 10, 0.05);
+  EXPECT_DOUBLE_EQ(tied[0], 1.0);
+  EXPECT_DOUBLE_EQ(tied[1], 2.0);
+  EXPECT_DOUBLE_EQ(tied[5], 5.0);  // as near back along the path as through the tie
+  EXPECT_DOUBLE_EQ(tied[9], 1.0);
+  LoopClosure partial = closureBetween(0, 10), disabled = closureBetween(0, 10);
+  partial.partial = true;
+  disabled.enabled = false;
+  const auto untied = pathUncertainty(along, {partial, disabled, closureBetween(0, 11)}, 10, 0.05);
+  EXPECT_EQ(untied, plain);
+  const auto none = pathUncertainty(along, {}, 11, 0.05);
+  EXPECT_TRUE(std::isinf(none[0]));
+}
+
+TEST(LoopSearchSteps, TheWindowGrowsWithTheUncertaintyWithinItsBounds) {
+  LoopClosureOptions o;
+  const Pose2D centre(1, 2, 3);
+  const WindowSearch at0 = searchWindowFor(o, centre, 0.0);
+  EXPECT_DOUBLE_EQ(at0.xy, o.min_xy);
+  EXPECT_DOUBLE_EQ(at0.theta, o.min_theta);
+  EXPECT_DOUBLE_EQ(at0.min_score, o.min_score);
+  EXPECT_DOUBLE_EQ(at0.centre.y, 2.0);
+  const WindowSearch at10 = searchWindowFor(o, centre, 10.0);
+  EXPECT_DOUBLE_EQ(at10.xy, o.min_xy + 10.0 * o.growth_xy);
+  EXPECT_DOUBLE_EQ(at10.theta, o.min_theta + 10.0 * o.growth_theta);
+  const WindowSearch far = searchWindowFor(o, centre, std::numeric_limits<double>::infinity());
+  EXPECT_DOUBLE_EQ(far.xy, o.max_xy);
+  EXPECT_DOUBLE_EQ(far.theta, o.max_theta);
+}
+
+// Out 30 m along a line and back near the start: the complete submaps far
+// enough back along the path whose nearest node is within the window plus the
+// scan's reach, nearest first, at most max_candidates.
+TEST(LoopSearchSteps, CandidatesAreTheNearestCompleteSubmapsFarEnoughBack) {
+  std::vector<Pose2D> poses;
+  for (int i = 0; i < 30; ++i)
+    poses.push_back(Pose2D(i, 0, 0));
+  poses.push_back(Pose2D(0.5, 0.2, 0));
+  const auto nodes = nodesAt(poses);
+  LoopClosureOptions o;
+  o.submap_size = 5;
+  o.min_travel = 5.0;
+  o.max_candidates = 3;
+  const auto along = pathLengths(nodes);
+  const auto uncertainty = pathUncertainty(along, {}, 30, o.growth_xy);
+  // Window 3 m (the path back is long) plus 4 m of reach: submaps 0 (0.5 m
+  // away) and 1 (4.5 m); submap 2 is 9.5 m away.
+  auto got = selectCandidates(nodes, 30, along, uncertainty, 4.0, o);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].submap, 0);
+  EXPECT_EQ(got[1].submap, 1);
+  EXPECT_NEAR(got[0].distance, std::hypot(0.5, 0.2), 1e-12);
+  EXPECT_DOUBLE_EQ(got[0].uncertain, along[30] - along[4]);
+  o.max_candidates = 1;
+  got = selectCandidates(nodes, 30, along, uncertainty, 4.0, o);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].submap, 0);
+  // Tied to node 0 by a closure, with 3.5 m of reach: submap 0 is 1 m of path
+  // away, submap 1 6 m (a 0.6 m window, 4.1 m in all): out of reach; untied,
+  // both are in.
+  o.max_candidates = 3;
+  const auto tied = pathUncertainty(along, {closureBetween(0, 30)}, 30, o.growth_xy);
+  EXPECT_EQ(selectCandidates(nodes, 30, along, uncertainty, 3.5, o).size(), 2u);
+  got = selectCandidates(nodes, 30, along, tied, 3.5, o);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].submap, 0);
+  // Too little travel back to any submap: nothing.
+  o.min_travel = 100.0;
+  EXPECT_TRUE(selectCandidates(nodes, 30, along, uncertainty, 4.0, o).empty());
+}
+
+TEST(LoopSearchSteps, TheEdgeIsTheOuterFifthOfTheWindow) {
+  WindowSearch w;
+  w.centre = Pose2D(1.0, 1.0, 0.5);
+  w.xy = 1.0;
+  w.theta = 0.2;
+  WindowMatch m;
+  m.pose = Pose2D(1.79, 0.21, 0.5 + 0.159);
+  EXPECT_FALSE(onWindowEdge(m, w));
+  m.pose.x = 1.81;
+  EXPECT_TRUE(onWindowEdge(m, w));
+  m.pose = Pose2D(1.0, 0.19, 0.5);
+  EXPECT_TRUE(onWindowEdge(m, w));
+  m.pose = Pose2D(1.0, 1.0, 0.5 - 0.161);
+  EXPECT_TRUE(onWindowEdge(m, w));
+}
+
+// The scan lies 0.5 m beyond a 0.3 m window: the window doubles until the best
+// lies inside it, and the match is found; with no room to widen, the best stays
+// on the edge.
+TEST(LoopSearchSteps, TheWindowWidensWhileTheBestIsOnItsEdge) {
+  const std::vector<Point2D> points = matchPattern();
+  const Pose2D truth(0.5, 0.0, 0.0);
+  OccupancyGrid g(0.05);
+  markPattern(points, truth, 0, &g);
+  const MatchGrid grid(g, 7);
+  WindowSearch w;
+  w.centre = Pose2D();
+  w.xy = 0.3;
+  w.theta = 0.05;
+  w.min_score = 0.05;
+  WindowSearch narrow = w;
+  const WindowMatch stuck = searchWidening(grid, points, 0.3, 0.05, &narrow);
+  ASSERT_TRUE(stuck.found);
+  EXPECT_TRUE(onWindowEdge(stuck, narrow));
+  EXPECT_DOUBLE_EQ(narrow.xy, 0.3);
+  const WindowMatch m = searchWidening(grid, points, 3.0, 0.35, &w);
+  ASSERT_TRUE(m.found);
+  EXPECT_FALSE(onWindowEdge(m, w));
+  EXPECT_DOUBLE_EQ(w.xy, 1.2);  // 0.3, 0.6 (0.5 m is beyond 80 % of it), 1.2
+  EXPECT_DOUBLE_EQ(w.theta, 0.2);
+  EXPECT_LT(std::hypot(m.pose.x - truth.x, m.pose.y - truth.y), 0.06);
+}
+
+// The refinement takes a match a few centimetres off to within a centimetre or
+// two of the truth, and the same seed gives the same pose.
+TEST(LoopSearchSteps, RefinementGoesBelowTheSearchGrid) {
+  const SyntheticWorld w = furnishedRoom();
+  Rng rng(21);
+  std::vector<PosedScan> scans;
+  for (int i = 0; i < 20; ++i) {
+    const Pose2D p(-2.0 + 0.15 * i, -1.0, 0.05 * i);
+    scans.push_back({p, keep(w, p, &rng)});
+  }
+  const Submap sub = buildSubmap(scans, 25.0, 0.05);
+  const Pose2D truth(1.0, 1.2, 0.2);  // in the first scan's frame
+  const auto points = scanPointsWithin(*keep(w, scans[0].pose.compose(truth), &rng), 25.0, 0.1);
+  const Pose2D start = truth.compose(Pose2D(0.04, -0.03, 0.02));
+  const MatchResult a = refineMatch(sub.field, points, start, 7);
+  const MatchResult b = refineMatch(sub.field, points, start, 7);
+  EXPECT_LT(std::hypot(a.pose.x - truth.x, a.pose.y - truth.y), 0.02);
+  EXPECT_LT(std::abs(normalizeAngle(a.pose.theta - truth.theta)), 0.01);
+  EXPECT_EQ(a.pose.x, b.pose.x);
+  EXPECT_EQ(a.pose.theta, b.pose.theta);
+}
+
+// The overlap is the share of points in cells the submap's rays reached.
+TEST(LoopSearchSteps, OverlapIsTheShareOfPointsWhereTheSubmapHasSeen) {
+  auto scan = std::make_shared<CompactScan>();
+  for (int i = 0; i < 10; ++i) {
+    scan->hits.push_back(2.0f);
+    scan->hits.push_back(-0.5f + 0.1f * static_cast<float>(i));
+  }
+  const Submap sub = buildSubmap({{Pose2D(), scan}}, 25.0, 0.05);
+  std::vector<Point2D> points = {{1.0, 0.0}, {1.5, 0.1}, {2.0, 0.0}, {1.2, -0.3}};
+  EXPECT_DOUBLE_EQ(overlapShare(sub.reach, points, Pose2D()), 1.0);
+  points.push_back({-3.0, 0.0});
+  points.push_back({10.0, 4.0});
+  points.push_back({1.0, 3.0});
+  points.push_back({5.0, 0.0});
+  EXPECT_DOUBLE_EQ(overlapShare(sub.reach, points, Pose2D()), 0.5);
+  EXPECT_DOUBLE_EQ(overlapShare(sub.reach, points, Pose2D(50.0, 0.0, 0.0)), 0.0);
+  EXPECT_DOUBLE_EQ(overlapShare(sub.reach, {}, Pose2D()), 0.0);
+}
+
+// Two copies of a pattern 1.5 m apart, a valley between them: a match on either
+// is ambiguous. One copy alone is not.
+TEST(LoopSearchSteps, ATwinBeyondAValleyIsAmbiguous) {
+  const std::vector<Point2D> points = matchPattern();
+  WindowSearch w;
+  w.centre = Pose2D(0.75, 0.0, 0.0);
+  w.xy = 1.0;
+  w.theta = 0.05;
+  w.min_score = 0.5;
+  OccupancyGrid one(0.05);
+  markPattern(points, Pose2D(), 0, &one);
+  const MatchGrid single(one, 7);
+  const WindowMatch alone = searchWindow(single, points, w);
+  ASSERT_TRUE(alone.found);
+  EXPECT_FALSE(isAmbiguous(single, points, w, alone, 0.9));
+  OccupancyGrid two = one;
+  markPattern(points, Pose2D(1.5, 0.0, 0.0), 0, &two);
+  const MatchGrid twins(two, 7);
+  const WindowMatch best = searchWindow(twins, points, w);
+  ASSERT_TRUE(best.found);
+  EXPECT_TRUE(isAmbiguous(twins, points, w, best, 0.9));
+}
+
+// A closure pinned in both directions of the plane is kept as it is; one pinned
+// in neither ties nothing; one pinned across a corridor only keeps its
+// information across and in heading, takes the floor along, and lies where the
+// graph's guess has it along the corridor.
+TEST(LoopSearchSteps, AClosureTiesOnlyTheDirectionsItPins) {
+  const Pose2D guess(4.0, 0.3, 0.1);
+  LoopClosure full;
+  full.measurement = Pose2D(3.5, 0.2, 0.05);
+  full.information = Eigen::Vector3d(1e4, 1e4, 1e3).asDiagonal();
+  LoopClosure kept = full;
+  EXPECT_EQ(tiePinnedDirections(guess, &kept), LoopVerdict::kAccepted);
+  EXPECT_EQ(kept.information, full.information);
+  EXPECT_EQ(kept.measurement.x, full.measurement.x);
+  EXPECT_FALSE(kept.partial);
+
+  LoopClosure loose = full;
+  loose.information = Eigen::Vector3d(10.0, 20.0, 1e3).asDiagonal();
+  EXPECT_EQ(tiePinnedDirections(guess, &loose), LoopVerdict::kUnpinned);
+
+  // A corridor at 45 degrees: pinned across it, not along.
+  const double c = std::sqrt(0.5);
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  r.topLeftCorner<2, 2>() << c, -c, c, c;  // columns: along, across
+  LoopClosure corridor = full;
+  corridor.information = r * Eigen::Vector3d(5.0, 1e4, 1e3).asDiagonal() * r.transpose();
+  EXPECT_EQ(tiePinnedDirections(guess, &corridor), LoopVerdict::kPartial);
+  EXPECT_TRUE(corridor.partial);
+  const Eigen::Vector2d along(c, c), across(-c, c);
+  const Eigen::Matrix2d plane = corridor.information.topLeftCorner<2, 2>();
+  EXPECT_NEAR(along.dot(plane * along), 1.0 / 9.0, 1e-9);  // 3 m standard deviation
+  EXPECT_NEAR(across.dot(plane * across), 1e4, 1e-6);
+  EXPECT_NEAR(corridor.information(2, 2), 1e3, 1e-6);
+  const Eigen::Vector2d moved(corridor.measurement.x, corridor.measurement.y);
+  const Eigen::Vector2d m0(full.measurement.x, full.measurement.y), g(guess.x, guess.y);
+  EXPECT_NEAR(along.dot(moved), along.dot(g), 1e-9);
+  EXPECT_NEAR(across.dot(moved), across.dot(m0), 1e-9);
+  EXPECT_EQ(corridor.measurement.theta, full.measurement.theta);
+}
+
+// Closures of one scan to three submaps: two move it alike, one a metre off is
+// dropped; a partial one is compared in heading only, after the full ones.
+TEST(LoopSearchSteps, ClosuresThatDisagreeWithTheOthersAreDropped) {
+  const auto nodes = nodesAt({Pose2D(0, 0, 0), Pose2D(5, 0, 0), Pose2D(10, 0, 0), Pose2D(2, 1, 0)});
+  auto closure = [&](int from, const Pose2D& correction, bool partial) {
+    LoopClosure c = closureBetween(from, 3);
+    c.measurement =
+        nodes[static_cast<size_t>(from)].pose.between(nodes[3].pose.compose(correction));
+    c.partial = partial;
+    return c;
+  };
+  size_t dropped = 0;
+  const auto kept = agreeingClosures(
+      {closure(0, Pose2D(1.0, 0.0, 0.0), false), closure(1, Pose2D(0.05, 0.0, 0.01), false),
+       closure(2, Pose2D(0.0, 0.1, 0.0), false), closure(0, Pose2D(3.0, 0.0, 0.02), true),
+       closure(2, Pose2D(0.0, 0.0, 0.2), true)},
+      nodes, 3, &dropped);
+  EXPECT_EQ(dropped, 2u);
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_EQ(kept[0].from, 1);  // the least correction is the reference
+  EXPECT_FALSE(kept[0].partial);
+  EXPECT_EQ(kept[1].from, 2);
+  EXPECT_FALSE(kept[1].partial);
+  EXPECT_EQ(kept[2].from, 0);
+  EXPECT_TRUE(kept[2].partial);
+  size_t none = 0;
+  EXPECT_EQ(agreeingClosures({closure(0, Pose2D(1.0, 0.0, 0.0), false)}, nodes, 3, &none).size(),
+            1u);
+  EXPECT_EQ(none, 0u);
 }
 
 // The back end adds up each search's figures into what /diagnostics and the

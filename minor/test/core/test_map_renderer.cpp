@@ -12,6 +12,7 @@
 #include "minor/map_renderer.h"
 #include "minor/render_grid.h"
 #include "synthetic_world.h"
+#include "temp_dir.h"
 
 using namespace minor;
 
@@ -281,8 +282,8 @@ TEST(MapRenderer, FilesStreamedFromTilesEqualFilesFromTheDenseMap) {
   for (const PosedScan& s : scans)
     grid.add(s.pose, *s.scan);
   const DenseMap dense = denseOccupancy(grid);
-  const std::string a = ::testing::TempDir() + "minor_stream_a",
-                    b = ::testing::TempDir() + "minor_stream_b";
+  const TempDir dir;
+  const std::string a = dir.file("minor_stream_a"), b = dir.file("minor_stream_b");
   std::string err;
   ASSERT_TRUE(saveMapServerFiles(occupancyRows(grid), a, SaveThresholds(), &err)) << err;
   ASSERT_TRUE(saveMapServerFiles(occupancyRows(dense), b, SaveThresholds(), &err)) << err;
@@ -294,4 +295,16 @@ TEST(MapRenderer, FilesStreamedFromTilesEqualFilesFromTheDenseMap) {
   };
   EXPECT_EQ(read(a + ".pgm"), read(b + ".pgm"));
   EXPECT_EQ(read(a + ".png"), read(b + ".png"));
+}
+
+// The renderer drew whatever the poses said; a pose far outside the map
+// area is left out, as the grid already left it out.
+TEST(MapRenderer, TheRendererLeavesOutPosesBeyondTheMapArea) {
+  auto scan = std::make_shared<CompactScan>();
+  scan->hits = {1.0f, 0.0f, 0.0f, 1.0f};
+  std::vector<PosedScan> scans = {
+      {Pose2D(0, 0, 0), scan}, {Pose2D(1e5, -1e5, 0), scan}, {Pose2D(std::nan(""), 0, 0), scan}};
+  const DenseMap m = renderMap(scans, 0.05);
+  EXPECT_LT(m.width, 100);
+  EXPECT_LT(m.height, 100);
 }

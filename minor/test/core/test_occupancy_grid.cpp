@@ -62,39 +62,3 @@ TEST(OccupancyGrid, CopyOnWrite) {
   *b.mutableCell(11, 0) = 8;
   EXPECT_EQ(b.tile(10, 0), before);
 }
-
-TEST(MapExport, OccupancyValuesAndBounds) {
-  OccupancyGrid g(0.1);
-  *g.mutableCell(5, 5) = minor::kCellOccupied;
-  *g.mutableCell(6, 5) = minor::kCellFree;
-  *g.mutableCell(7, 8) = minor::kCellUnknown;
-  const minor::DenseMap m = minor::exportGrid(g);
-  EXPECT_EQ(m.width, 3);
-  EXPECT_EQ(m.height, 4);
-  EXPECT_NEAR(m.origin_x, 0.5, 1e-12);
-  EXPECT_NEAR(m.origin_y, 0.5, 1e-12);
-  EXPECT_EQ(m.occupancy[0], 100);
-  EXPECT_EQ(m.occupancy[1], 0);
-  EXPECT_EQ(m.occupancy[2], -1);          // never observed
-  EXPECT_EQ(m.occupancy[3 * 3 + 2], 50);  // observed at the midpoint
-}
-
-TEST(MapExport, RawGridRoundTripIsLossless) {
-  OccupancyGrid g(0.05);
-  for (int i = -70; i < 90; ++i)
-    *g.mutableCell(i, i / 3) = static_cast<uint16_t>(i * 300 + 30000);
-  *g.mutableCell(0, 40) = 0;
-  const minor::DenseMap m = minor::exportGrid(g);
-  const std::string path = ::testing::TempDir() + "/grid.minorgrid";
-  std::string err;
-  ASSERT_TRUE(minor::saveRawGrid(m, path, &err)) << err;
-  minor::DenseMap back;
-  ASSERT_TRUE(minor::loadRawGrid(path, &back, &err)) << err;
-  EXPECT_EQ(back.width, m.width);
-  EXPECT_EQ(back.height, m.height);
-  EXPECT_EQ(back.origin_x, m.origin_x);
-  EXPECT_EQ(back.raw, m.raw);
-  EXPECT_EQ(back.observed, m.observed);
-  EXPECT_EQ(back.occupancy, m.occupancy);
-  EXPECT_FALSE(minor::loadRawGrid(path + ".missing", &back, &err));
-}

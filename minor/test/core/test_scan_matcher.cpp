@@ -6,63 +6,10 @@
 #include "minor/map_update.h"
 #include "minor/scan_matcher.h"
 #include "minor/sensor_model.h"
+#include "room_map.h"
 #include "synthetic_world.h"
 
 using namespace minor;
-
-namespace {
-
-SyntheticWorld roomWorld() {
-  SyntheticWorld w;
-  w.addPolygon({{-3.0, -2.0}, {3.5, -2.0}, {3.5, 2.5}, {-3.0, 2.5}});
-  w.addBox(1.2, 0.8, 0.3, 0.2);
-  w.addBox(-1.5, -1.0, 0.25, 0.4);
-  return w;
-}
-
-ScanPoints lds01Points(const SyntheticWorld& w, const Pose2D& pose) {
-  const LaserScan s = w.scan(pose, 360, -kPi, kPi / 180, 0.12, 3.5);
-  ScanPoints pts;
-  EXPECT_EQ(convertScan(s, LaserMount(), ScanOptions(), &pts), ScanStatus::kOk);
-  return pts;
-}
-
-OccupancyGrid mapFrom(const SyntheticWorld& w, const std::vector<Pose2D>& poses) {
-  OccupancyGrid g(0.05);
-  for (int rep = 0; rep < 10; ++rep)
-    for (const Pose2D& p : poses)
-      updateMap(lds01Points(w, p), p, MapUpdateOptions(), &g);
-  return g;
-}
-
-}  // namespace
-
-TEST(SensorModel, NoPointIsADistinctResult) {
-  OccupancyGrid g(0.05);
-  const ScanFit none = scoreScan(g, {}, Pose2D());
-  EXPECT_FALSE(none.valid());
-  EXPECT_EQ(none.value, ScanFit::kNoFit);
-  const ScanFit some = scoreScan(g, {{1.0, 0.0}}, Pose2D());
-  EXPECT_TRUE(some.valid());
-  EXPECT_EQ(some.value, int64_t{kCellUnknown} * 1024);
-}
-
-TEST(SensorModel, LowestAtTheTruePose) {
-  const SyntheticWorld w = roomWorld();
-  const Pose2D truth(0.3, -0.2, 0.4);
-  const OccupancyGrid g = mapFrom(w, {truth, Pose2D(-1.0, 1.0, 0.0), Pose2D(2.0, -1.0, 2.0)});
-  const ScanPoints pts = lds01Points(w, truth);
-  const ScanFit at_truth = scoreScan(g, pts.match, truth);
-  for (double dx : {-0.15, -0.05, 0.0, 0.05, 0.15})
-    for (double dy : {-0.15, -0.05, 0.0, 0.05, 0.15})
-      for (double dt : {-0.1, 0.0, 0.1}) {
-        if (dx == 0.0 && dy == 0.0 && dt == 0.0)
-          continue;
-        const ScanFit off =
-            scoreScan(g, pts.match, Pose2D(truth.x + dx, truth.y + dy, truth.theta + dt));
-        EXPECT_LT(at_truth.value, off.value) << dx << " " << dy << " " << dt;
-      }
-}
 
 TEST(ScanMatcher, RecoversAKnownOffset) {
   const SyntheticWorld w = roomWorld();
