@@ -5,18 +5,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "file_helpers.h"
 #include "map_files.h"
+#include "temp_dir.h"
 
 using namespace minor;
 
 namespace {
-
-std::string readFile(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 DenseMap smallMap() {
   DenseMap m;
@@ -46,8 +41,8 @@ OccupancyGrid smallGrid() {
 }  // namespace
 
 TEST(MapFiles, WritesMapServerFilesPngAndGridIntoANewFolder) {
-  const std::string dir = ::testing::TempDir() + "minor_map_files/sub";
-  std::filesystem::remove_all(::testing::TempDir() + "minor_map_files");
+  const TempDir tmp;
+  const std::string dir = tmp.file("sub");
   const std::string base = dir + "/map";
   std::string message;
   const DenseMap map = smallMap();

@@ -32,3 +32,9 @@ int withFileSizeLimit(rlim_t limit, F body) {
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+
+/// Writes `text` to `path`; returns the path.
+inline std::string writeTextFile(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path;
+}
