@@ -1,9 +1,12 @@
 // Loop closure over the best particle's history: submaps of consecutive filter
-// updates, a branch-and-bound search of the newest scan against the old submaps
-// near it (the window grown with the uncertainty accumulated since the graph last
-// tied the two together), each candidate verified (score, overlap, ambiguity, and
-// after optimisation its agreement with the rest of the graph), and the pose graph
-// optimised with Ceres.
+// updates (submap_builder.h, cached in submap_cache.h), a branch-and-bound search
+// of the newest scan against the old submaps near it, and the pose graph
+// optimised with Ceres. The search runs in steps, each a function below: the
+// path's uncertainty back to every node, the candidate submaps within reach, the
+// window search widened while its best lies on the edge, the refinement, and the
+// verification (overlap, ambiguity, the directions the match pins, agreement
+// with the scan's other closures); after optimisation a closure must also agree
+// with the rest of the graph.
 #pragma once
 
 #include <array>

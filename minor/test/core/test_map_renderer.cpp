@@ -1,4 +1,4 @@
-// Issue 14: the tiled, incremental render gives the map a dense render of the
+// The tiled, incremental render gives the map a dense render of the
 // whole history would, cell for cell, however it got there.
 #include <gtest/gtest.h>
 

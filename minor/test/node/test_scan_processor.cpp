@@ -216,7 +216,7 @@ TEST(ScanProcessor, OdometryDeskewsASweep) {
   EXPECT_NEAR(h[3], 2.0 * std::sin(0.2), 1e-4);
 }
 
-// Issue 13 #2: one stale scan (5 s old, or stamped 0) used to be taken for a
+// One stale scan (5 s old, or stamped 0) used to be taken for a
 // clock jump back and wipe the map. It is dropped, whatever the clock policy.
 TEST(ScanProcessor, OneStaleScanDoesNotWipeTheMap) {
   for (auto policy : {ScanProcessor::Mode::kLive, ScanProcessor::Mode::kOffline}) {
@@ -242,7 +242,7 @@ TEST(ScanProcessor, OneStaleScanDoesNotWipeTheMap) {
   }
 }
 
-// Issue 13 #3: after a gap in tf, held scans can arrive out of stamp order. Live
+// After a gap in tf, held scans can arrive out of stamp order. Live
 // (time jumps only from the clock) they are dropped as stale, never a reset.
 TEST(ScanProcessor, ScansReleasedOutOfOrderAfterATfGapDoNotReset) {
   Drive d;
@@ -293,7 +293,7 @@ TEST(ScanProcessor, TheClockGoingBackStartsOver) {
   EXPECT_EQ(proc.mapper().trajectory().size(), 1u);
 }
 
-// Issue 16: live, the scans the travel gate skips are tracked as they come, so
+// Live, the scans the travel gate skips are tracked as they come, so
 // that map->odom follows every scan; offline they wait for the next update. The
 // trajectory is the same either way.
 TEST(ScanProcessor, LiveTracksEveryScanAndMatchesOffline) {

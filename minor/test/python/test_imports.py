@@ -1,4 +1,4 @@
-"""The package's modules import each other without a cycle (issue 12: report
+"""The package's modules import each other without a cycle (once report
 imported evaluate, which imported report back)."""
 
 import ast
