@@ -1,6 +1,8 @@
 // Exporting grids: occupancy values, raw grids, and map_server's files.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "file_helpers.h"
@@ -73,4 +75,56 @@ TEST(MapExport, MapFileNamesThatYamlWouldMisreadAreQuoted) {
   ASSERT_TRUE(saveMapServerFiles(occupancyRows(m), base, SaveThresholds(), &err)) << err;
   const std::string yaml = readFile(base + ".yaml");
   EXPECT_EQ(yaml.substr(0, yaml.find('\n')), "image: \"run #3: \\\"final\\\" map.pgm\"");
+}
+
+// The map YAML's first_scan_stamp: when the map frame was the base's pose, for a
+// scorer; written only when known, after map_server's own keys.
+namespace {
+
+std::string readYamlOf(const std::string& base) {
+  std::ifstream f(base + ".yaml");
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+DenseMap tinyStampMap() {
+  DenseMap m;
+  m.width = m.height = 2;
+  m.occupancy = {0, 100, -1, 0};
+  return m;
+}
+
+}  // namespace
+
+TEST(MapExport, KnownFirstScanStampIsWrittenWithItsDigitsAfterMapServersKeys) {
+  // occupancyRows reads the map it is given when the file is written: keep it alive.
+  const DenseMap map = tinyStampMap();
+  OccupancyRows rows = occupancyRows(map);
+  rows.first_scan_stamp = 1797605227.245145082;
+  const TempDir dir;
+  const std::string base = dir.file("stamped_map");
+  std::string err;
+  ASSERT_TRUE(saveMapServerFiles(rows, base, SaveThresholds(), &err)) << err;
+  const std::string yaml = readYamlOf(base);
+  const size_t at = yaml.find("\nfirst_scan_stamp: ");
+  ASSERT_NE(at, std::string::npos) << yaml;
+  // A double holds the stamp to about 0.2 us: the digits written keep that.
+  EXPECT_NEAR(std::stod(yaml.substr(at + 19)), 1797605227.245145, 1e-6);
+  // After every key map_server reads.
+  for (const char* key :
+       {"image: ", "resolution: ", "origin: ", "negate: ", "occupied_thresh: ", "free_thresh: "}) {
+    const size_t k = yaml.find(key);
+    ASSERT_NE(k, std::string::npos) << key;
+    EXPECT_LT(k, at) << key;
+  }
+}
+
+TEST(MapExport, UnknownFirstScanStampIsLeftOut) {
+  const DenseMap map = tinyStampMap();
+  const TempDir dir;
+  const std::string base = dir.file("unstamped_map");
+  std::string err;
+  ASSERT_TRUE(saveMapServerFiles(occupancyRows(map), base, SaveThresholds(), &err)) << err;
+  EXPECT_EQ(readYamlOf(base).find("first_scan_stamp"), std::string::npos);
 }
