@@ -114,6 +114,13 @@ class OccupancyGrid {
   /// Bounds (inclusive) of the allocated tiles, in cells; false if the grid is empty.
   bool bounds(int* min_cx, int* min_cy, int* max_cx, int* max_cy) const;
 
+  /// Cells ever written (free or occupied, not unknown): the area explored is
+  /// this times resolution^2.
+  size_t observedCellCount() const;
+  /// The area explored, m^2.
+  double observedArea() const {
+    return static_cast<double>(observedCellCount()) * resolution_ * resolution_;
+  }
   /// Tiles allocated by this grid (shared ones included).
   size_t tileCount() const;
   /// How many of this grid's tiles are also referenced elsewhere.

@@ -84,6 +84,15 @@ bool OccupancyGrid::bounds(int* min_cx, int* min_cy, int* max_cx, int* max_cy) c
   return true;
 }
 
+size_t OccupancyGrid::observedCellCount() const {
+  size_t n = 0;
+  tiles_.forEach([&](int, int, const std::shared_ptr<Tile>& t) {
+    for (const uint64_t word : t->observed)
+      n += static_cast<size_t>(__builtin_popcountll(word));
+  });
+  return n;
+}
+
 size_t OccupancyGrid::tileCount() const {
   size_t n = 0;
   tiles_.forEach([&](int, int, const std::shared_ptr<Tile>&) { ++n; });

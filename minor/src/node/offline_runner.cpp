@@ -263,6 +263,8 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
   const double wall = std::max(wall_time_, 1e-9);
   const size_t updates = pf.scanCount();  // since the last time jump, if any
   const LoopStats loop = mapper.loopStats();
+  // Memory per area explored: peak RSS over the best map's written cells.
+  const double rss = peakRssMb(), area = pf.best().map.observedArea();
   char summary[2048];
   std::snprintf(
       summary, sizeof(summary),
@@ -270,7 +272,7 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
       "scans_stale: %zu\nodometry_jumps: %zu\ntime_jumps: %zu\n"
       "resamplings: %zu\nmutations_per_match: %.0f\nparticles: %d\nwall_time_s: %.3f\nscans_per_s: "
       "%.1f\ndata_duration_s: %.3f\n"
-      "real_time_factor: %.1f\npeak_rss_mb: %.1f\n"
+      "real_time_factor: %.1f\npeak_rss_mb: %.1f\narea_explored_m2: %.1f\nmb_per_1000m2: %.2f\n"
       "loop_searches: %zu\nloop_candidates: %zu\nloop_closures_accepted: %zu\n"
       "loop_rejected_score: %zu\nloop_rejected_edge: %zu\nloop_rejected_overlap: %zu\n"
       "loop_rejected_ambiguous: %zu\nloop_rejected_disagree: %zu\n"
@@ -281,11 +283,11 @@ bool OfflineRunner::writeOutputs(const std::string& out_dir, std::string* summar
       c.resamplings,
       static_cast<double>(c.mutations) /
           std::max<double>(1.0, static_cast<double>(sc.processed) * params_.slam.particles),
-      params_.slam.particles, wall_time_, c.scans / wall, duration, duration / wall, peakRssMb(),
-      loop.searches, loop.candidates, loop.accepted, loop.rejected_score, loop.rejected_edge,
-      loop.rejected_overlap, loop.rejected_ambiguous, loop.rejected_disagree,
-      loop.rejected_residual, loop.optimizations, loop.corrections, loop.partial, loop.max_residual,
-      loop.disagree ? "true" : "false", loop.submaps_built);
+      params_.slam.particles, wall_time_, c.scans / wall, duration, duration / wall, rss, area,
+      area > 0.0 ? 1000.0 * rss / area : 0.0, loop.searches, loop.candidates, loop.accepted,
+      loop.rejected_score, loop.rejected_edge, loop.rejected_overlap, loop.rejected_ambiguous,
+      loop.rejected_disagree, loop.rejected_residual, loop.optimizations, loop.corrections,
+      loop.partial, loop.max_residual, loop.disagree ? "true" : "false", loop.submaps_built);
   // The closures, for whoever wants to see why the map is as it is.
   const std::vector<StampedPose> history = pf.bestTrajectory();
   std::string closures = "from_t,to_t,x,y,theta,score,overlap,enabled,residual\n";

@@ -62,3 +62,27 @@ TEST(OccupancyGrid, CopyOnWrite) {
   *b.mutableCell(11, 0) = 8;
   EXPECT_EQ(b.tile(10, 0), before);
 }
+
+TEST(OccupancyGrid, ObservedAreaCountsWrittenCellsOnly) {
+  OccupancyGrid g(0.05);
+  EXPECT_EQ(g.observedCellCount(), 0u);
+  EXPECT_DOUBLE_EQ(g.observedArea(), 0.0);
+  // A 40 x 30 block across tile borders and the origin, one cell written twice,
+  // and one far cell: allocated-but-unwritten cells of those tiles do not count.
+  for (int x = -20; x < 20; ++x)
+    for (int y = -10; y < 20; ++y)
+      *g.mutableCell(x, y) = 60000;
+  *g.mutableCell(0, 0) = 100;
+  *g.mutableCell(5000, -7000) = 0;
+  EXPECT_EQ(g.observedCellCount(), 40u * 30u + 1u);
+  EXPECT_NEAR(g.observedArea(), (40 * 30 + 1) * 0.05 * 0.05, 1e-9);
+  // A copy sees the same area; writing a new cell in it changes only the copy's.
+  OccupancyGrid c = g;
+  *c.mutableCell(100, 100) = 5;
+  EXPECT_EQ(c.observedCellCount(), g.observedCellCount() + 1);
+  // Reading does not observe.
+  EXPECT_EQ(g.value(300, 300), kCellUnknown);
+  EXPECT_EQ(g.observedCellCount(), 40u * 30u + 1u);
+  g.clear();
+  EXPECT_EQ(g.observedCellCount(), 0u);
+}
