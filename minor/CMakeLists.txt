@@ -78,12 +78,16 @@ target_link_libraries(benchmark_building ${PROJECT_NAME}_core)
 add_library(${PROJECT_NAME}_ros
   src/node/gmapping_names.cpp
   src/node/map_files.cpp
+  src/node/map_publisher.cpp
   src/node/msg_conversion.cpp
+  src/node/node_diagnostics.cpp
   src/node/offline_runner.cpp
   src/node/param_source.cpp
   src/node/scan_processor.cpp
+  src/node/scan_receiver.cpp
   src/node/slam_node.cpp
   src/node/slam_params.cpp
+  src/node/tf_wait_queue.cpp
 )
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES}
   ${YAML_CPP_LIBRARIES})

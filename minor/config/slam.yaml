@@ -64,5 +64,8 @@ map_update_interval: 2
 transform_publish_period: 0.05
 transform_tolerance: 0.1
 scan_queue_size: 10
+tf_wait_max_age: 5
+tf_wait_tolerance: 0.5
+odom_wait: 3
 map_file: ~/minor_map
 save_map_on_exit: false

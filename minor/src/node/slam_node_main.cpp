@@ -1,10 +1,15 @@
 // slam_node: PF-TinySLAM on `scan`, publishing `map` and the map->odom tf.
+#include <cstdio>
+
 #include <ros/ros.h>
 
 #include "gmapping_names.h"
 #include "slam_node.h"
 
 int main(int argc, char** argv) {
+  // Line-buffered, so that a log file (roslaunch output="log") shows each line as it happens.
+  setvbuf(stdout, nullptr, _IOLBF, 0);
+  setvbuf(stderr, nullptr, _IOLBF, 0);
   ros::init(argc, argv, "minor");
   ros::NodeHandle nh, pnh("~");
   minor::NodeParams params;

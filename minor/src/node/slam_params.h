@@ -23,6 +23,9 @@ struct NodeParams {
   double transform_publish_period = 0.05;  // s
   double transform_tolerance = 0.1;        // s
   int scan_queue_size = 10;
+  double tf_wait_max_age = 5.0;    // s (data time)
+  double tf_wait_tolerance = 0.5;  // s (data time)
+  double odom_wait = 3.0;          // s (data time)
   double occupied_threshold = 0.25;
   double occupied_peak_fraction = 0.4;
   int occupied_peak_radius = 2;
@@ -175,6 +178,14 @@ void visitParams(NodeParams& p, F&& f) {
   f("scan_queue_size", p.scan_queue_size, "", closed(1, 1000),
     "scans waiting for processing (room for the burst a tf wait releases); older ones "
     "are dropped");
+  f("tf_wait_max_age", p.tf_wait_max_age, "s", positive(25.0),
+    "a scan waiting for its tf is dropped once the data's clock is this far past its stamp");
+  f("tf_wait_tolerance", p.tf_wait_tolerance, "s", closed(0.0, 25.0),
+    "a scan is dropped once tf for its frames is this far past its sweep and still cannot "
+    "place it");
+  f("odom_wait", p.odom_wait, "s", closed(0.0, 25.0),
+    "at start, how long (data time) scans wait for the odometry tf before the node maps on "
+    "scans alone");
   f("map_file", p.map_file, "", kAny,
     "base path that ~save_map writes (.pgm, .yaml, .png, .minorgrid, _trajectory.csv; ~ is home)");
   f("save_map_on_exit", p.save_map_on_exit, "", kAny,
