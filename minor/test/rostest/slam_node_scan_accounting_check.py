@@ -15,8 +15,9 @@ gaps as well. So what the node saw, received + lost, must be exactly the last
 seq the feed sent, and lost at least what it skipped.
 
 Odometry tf pauses once for 1.5 s, so that scans are also dropped by the tf
-filter (it holds 50) and by the processing queue (2) when those it held come
-out at once: causes that must show in the counts.
+wait (the node gives up on a scan 1 s of data time after its stamp, by its
+tf_wait_max_age) and by the processing queue when those it held come out at
+once: causes that must show in the counts.
 """
 
 import os
