@@ -44,6 +44,7 @@ void NodeDiagnostics::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   stat.add("scans not processed", lost);
   stat.add("lost before the node (seq gaps)", r.lost_upstream);
   stat.add("dropped waiting for tf", tf_wait);
+  stat.add("dropped waiting for tf: older than the tf held", r.tf_wait.before_tf);
   stat.add("dropped waiting for tf: tf passed it", r.tf_wait.tf_passed);
   stat.add("dropped waiting for tf: too old in data time", r.tf_wait.too_old);
   stat.add("dropped waiting for tf: too many waiting", r.tf_wait.overflow);

@@ -36,6 +36,8 @@ class FunctionCallback : public ros::CallbackInterface {
 
 const char* giveUpText(TfGiveUp why) {
   switch (why) {
+    case TfGiveUp::kBeforeTf:
+      return "it is older than the oldest tf the node has";
     case TfGiveUp::kTfPassed:
       return "tf moved past it and cannot place it";
     case TfGiveUp::kTooOld:
@@ -241,12 +243,18 @@ void ScanReceiver::release() {
   const TfWaitDrops before = wait_.drops();
   wait_.update(tf_, dataNow(), ros::WallTime::now().toSec(), &ready);
   waiting_ = wait_.size();
-  if (wait_.drops().total() != before.total()) {
+  const size_t dropped = wait_.drops().total() - before.total();
+  // Scans already on their way when the node started predate its tf: normal, said once.
+  const bool startup = wait_.drops().before_tf == before.before_tf + dropped &&
+                       wait_.lastGiveUpStamp() < first_stamp_ + ros::Duration(options_.odom_wait);
+  if (dropped > 0 && startup) {
+    ROS_INFO_ONCE("minor: %zu scan(s) from before the node heard tf dropped (normal at start)",
+                  dropped);
+  } else if (dropped > 0) {
     const TfWaitFrames& f = wait_.frames();
     ROS_WARN_THROTTLE(5.0, "minor: %zu scan(s) dropped waiting for tf: %s (waiting for %s%s%s)",
-                      wait_.drops().total() - before.total(), giveUpText(wait_.lastGiveUp()),
-                      f.base.c_str(), f.with_odom ? " and " : "",
-                      f.with_odom ? f.odom.c_str() : "");
+                      dropped, giveUpText(wait_.lastGiveUp()), f.base.c_str(),
+                      f.with_odom ? " and " : "", f.with_odom ? f.odom.c_str() : "");
   }
   if (ready.empty())
     return;

@@ -24,14 +24,18 @@ void TfWaitQueue::add(const Scan& scan) {
     --at;
   waiting_.insert(at, Waiting{scan});
   while (waiting_.size() > options_.capacity) {
+    giveUp(TfGiveUp::kOverflow, waiting_.front().scan->header.stamp);
     waiting_.pop_front();
-    giveUp(TfGiveUp::kOverflow);
   }
 }
 
-void TfWaitQueue::giveUp(TfGiveUp why) {
+void TfWaitQueue::giveUp(TfGiveUp why, const ros::Time& stamp) {
   last_give_up_ = why;
+  last_give_up_stamp_ = stamp;
   switch (why) {
+    case TfGiveUp::kBeforeTf:
+      ++drops_.before_tf;
+      break;
     case TfGiveUp::kTfPassed:
       ++drops_.tf_passed;
       break;
@@ -50,8 +54,9 @@ TfWaitQueue::Verdict TfWaitQueue::check(const tf2::BufferCore& tf, const ros::Ti
   const ros::Time stamp = scan.header.stamp;
   const ros::Time end = ScanProcessor::sweepEnd(scan);
   const bool odom = frames_.with_odom;
-  const bool placed = tf.canTransform(frames_.base, scan.header.frame_id, stamp) &&
-                      (!odom || tf.canTransform(frames_.odom, frames_.base, stamp));
+  std::string error;
+  const bool placed = tf.canTransform(frames_.base, scan.header.frame_id, stamp, &error) &&
+                      (!odom || tf.canTransform(frames_.odom, frames_.base, stamp, &error));
   if (placed) {
     // Deskewing wants odometry at the sweep's end too, which may trail the stamp;
     // after a bag's last scan it never comes, hence the short wall-time grace.
@@ -70,7 +75,8 @@ TfWaitQueue::Verdict TfWaitQueue::check(const tf2::BufferCore& tf, const ros::Ti
   if (!passed && odom && latestCommonTime(tf, frames_.odom, frames_.base, &latest))
     passed = !latest.isZero() && latest > end + tolerance;
   if (passed) {
-    *why = TfGiveUp::kTfPassed;
+    *why = error.find("into the past") != std::string::npos ? TfGiveUp::kBeforeTf
+                                                            : TfGiveUp::kTfPassed;
     return Verdict::kGiveUp;
   }
   if (!data_now.isZero() && data_now > stamp + ros::Duration(options_.max_age)) {
@@ -90,14 +96,14 @@ void TfWaitQueue::update(const tf2::BufferCore& tf, const ros::Time& data_now, d
     if (v == Verdict::kReady)
       ready->push_back(waiting_.front().scan);
     else
-      giveUp(why);
+      giveUp(why, waiting_.front().scan->header.stamp);
     waiting_.pop_front();
   }
 }
 
 void TfWaitQueue::clear() {
-  for (size_t i = 0; i < waiting_.size(); ++i)
-    giveUp(TfGiveUp::kTfPassed);
+  for (const Waiting& w : waiting_)
+    giveUp(TfGiveUp::kTfPassed, w.scan->header.stamp);
   waiting_.clear();
 }
 

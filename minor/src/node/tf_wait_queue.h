@@ -22,6 +22,7 @@ namespace minor {
 
 /// Why a scan left the queue without its transforms.
 enum class TfGiveUp {
+  kBeforeTf,  // older than the oldest tf held (a scan in flight when the node started)
   kTfPassed,  // tf for its frames moved past its sweep and still cannot place it
   kTooOld,    // the data's clock is tf_wait_max_age past its stamp
   kOverflow,  // the queue held its capacity: the oldest went
@@ -29,8 +30,8 @@ enum class TfGiveUp {
 
 /// The scans given up so far, by cause.
 struct TfWaitDrops {
-  size_t tf_passed = 0, too_old = 0, overflow = 0;
-  size_t total() const { return tf_passed + too_old + overflow; }
+  size_t before_tf = 0, tf_passed = 0, too_old = 0, overflow = 0;
+  size_t total() const { return before_tf + tf_passed + too_old + overflow; }
 };
 
 /// The frames a scan needs: its own to `base`, and `odom` -> `base` when odometry is used.
@@ -75,8 +76,9 @@ class TfWaitQueue {
   size_t size() const { return waiting_.size(); }
   bool empty() const { return waiting_.empty(); }
   const TfWaitDrops& drops() const { return drops_; }
-  /// The cause of the last give-up, for the owner's (rate-limited) log.
+  /// The cause and the stamp of the last give-up, for the owner's (rate-limited) log.
   TfGiveUp lastGiveUp() const { return last_give_up_; }
+  ros::Time lastGiveUpStamp() const { return last_give_up_stamp_; }
   /// The oldest scan waiting (null when none).
   Scan front() const { return waiting_.empty() ? Scan() : waiting_.front().scan; }
 
@@ -88,17 +90,18 @@ class TfWaitQueue {
   enum class Verdict { kReady, kWait, kGiveUp };
   Verdict check(const tf2::BufferCore& tf, const ros::Time& data_now, double wall_now, Waiting* w,
                 TfGiveUp* why) const;
-  void giveUp(TfGiveUp why);
+  void giveUp(TfGiveUp why, const ros::Time& stamp);
 
   Options options_;
   TfWaitFrames frames_;
   std::deque<Waiting> waiting_;
   TfWaitDrops drops_;
   TfGiveUp last_give_up_ = TfGiveUp::kTfPassed;
+  ros::Time last_give_up_stamp_;
 };
 
 /// The newest time at which tf can give target <- source (zero when the chain is
-/// all static, nullopt-like false when it cannot at all).
+/// all static); false when it cannot give it at all.
 bool latestCommonTime(const tf2::BufferCore& tf, const std::string& target,
                       const std::string& source, ros::Time* time);
 

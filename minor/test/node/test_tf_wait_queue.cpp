@@ -96,6 +96,20 @@ TEST_F(TfWaitQueueTest, ScanOlderThanTfCanPlaceIsDroppedOnceTfPassedItsSweep) {
   odom(10.0, 10.4);
   queue_.add(scanAt(9.0));  // before the first odometry: tf cannot go back there
   EXPECT_TRUE(update(10.4).empty());
+  EXPECT_EQ(queue_.drops().before_tf, 1u);
+  EXPECT_EQ(queue_.drops().total(), 1u);
+  EXPECT_TRUE(queue_.empty());
+}
+
+TEST_F(TfWaitQueueTest, ScanInAFrameTfNeverHeardOfIsDroppedOnceOdometryPassedIt) {
+  auto scan = boost::make_shared<sensor_msgs::LaserScan>(*scanAt(1.0));
+  scan->header.frame_id = "no_such_laser";
+  queue_.add(scan);
+  odom(0.5, 1.5);  // 0.4 s past the sweep end: within the tolerance
+  EXPECT_TRUE(update(1.5).empty());
+  EXPECT_EQ(queue_.size(), 1u);
+  odom(1.52, 1.7);
+  EXPECT_TRUE(update(1.7).empty());
   EXPECT_EQ(queue_.drops().tf_passed, 1u);
   EXPECT_TRUE(queue_.empty());
 }
@@ -119,11 +133,11 @@ TEST_F(TfWaitQueueTest, AScanWaitsBehindAnOlderOneSoThatOrderIsKept) {
   queue_.add(other);
   tf_.setTransform(stamped("odom", "base_footprint", 1.1), "test");
   tf_.setTransform(stamped("odom", "base_footprint", 1.3), "test");
-  EXPECT_TRUE(
-      update(1.3).empty());  // 1.0 is before the first odometry, but tf has not passed it by much
-  odom(1.32, 1.8);           // tf now 0.8 s past 1.0: given up, 1.2 leaves
+  // 1.0 is before the first odometry, but tf has not passed it by much: 1.2 waits.
+  EXPECT_TRUE(update(1.3).empty());
+  odom(1.32, 1.8);  // tf now 0.8 s past 1.0: given up, and 1.2 leaves
   EXPECT_EQ(update(1.8), std::vector<double>{1.2});
-  EXPECT_EQ(queue_.drops().tf_passed, 1u);
+  EXPECT_EQ(queue_.drops().before_tf, 1u);
 }
 
 TEST_F(TfWaitQueueTest, ChangedFramesApplyToTheScansWaiting) {

@@ -24,6 +24,10 @@ from node_probe import PROCESSED, NodeProbe, wait_for  # noqa: E402
 
 NODE = "/minor"
 WAIT = 30.0
+# Scans already on their way when the node subscribed to tf predate its first
+# odometry: dropped (counted) at start, and said at INFO.
+BEFORE_TF = "dropped waiting for tf: older than the tf held"
+MAX_BEFORE_TF = 3
 
 
 class HealthyRunCheck(unittest.TestCase):
@@ -40,6 +44,7 @@ class HealthyRunCheck(unittest.TestCase):
         time.sleep(max(0.0, duration - (time.time() - start)))
         probe.next_diagnostics()
         cls.counts = probe.counts()
+        cls.before_tf = int(probe.value(BEFORE_TF) or 0)
         save = rospy.ServiceProxy(NODE + "/save_map", Trigger)
         cls.saved = save()
         cls.saved_log = wait_for(lambda: any("saved to" in m for m in cls.infos), 5.0)
@@ -61,7 +66,8 @@ class HealthyRunCheck(unittest.TestCase):
         self.assertEqual(self.warnings, [], "a healthy run logged: %s" % self.warnings)
 
     def test_3_no_scan_lost_in_the_tf_wait(self):
-        self.assertEqual(self.counts["dropped waiting for tf"], 0, self.counts)
+        self.assertLessEqual(self.before_tf, MAX_BEFORE_TF, self.counts)
+        self.assertEqual(self.counts["dropped waiting for tf"] - self.before_tf, 0, self.counts)
 
     def test_4_save_logs_the_files(self):
         self.assertTrue(self.saved.success, self.saved.message)
