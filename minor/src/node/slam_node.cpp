@@ -1,7 +1,5 @@
 #include "slam_node.h"
 
-#include <geometry_msgs/PoseArray.h>
-#include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 
 #include "msg_conversion.h"
@@ -49,8 +47,7 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
       tf_listener_(tf_buffer_),
       processor_(params, ScanProcessor::Mode::kLive) {
   with_odom_ = params_.slam.use_odom;
-  particles_pub_ = nh_.advertise<geometry_msgs::PoseArray>("particles", 1);
-  pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", 1);
+  particle_publisher_ = std::make_unique<ParticlePublisher>(nh_, params_.map_frame);
   reset_srv_ = pnh_.advertiseService("reset", &SlamNode::resetService, this);
   pause_srv_ = pnh_.advertiseService("pause", &SlamNode::pauseService, this);
   tf_timer_ = nh_.createWallTimer(ros::WallDuration(params_.transform_publish_period),
@@ -113,7 +110,7 @@ void SlamNode::handleScan(const sensor_msgs::LaserScan& scan) {
       proc_time_max_ = std::max(proc_time_max_, dt);
       proc_times_.add(dt);
       map_publisher_->markChanged();
-      publishCloud(scan.header.stamp);
+      particle_publisher_->publish(processor_.filter(), scan.header.stamp);
       break;
     }
     case Outcome::kSkipped:
@@ -140,28 +137,6 @@ void SlamNode::handleScan(const sensor_msgs::LaserScan& scan) {
     // From the scan's stamp to the moment map->odom accounts for it.
     latency_.add((ros::Time::now() - scan.header.stamp).toSec());
   }
-}
-
-void SlamNode::publishCloud(const ros::Time& stamp) {
-  if (particles_pub_.getNumSubscribers() == 0 && pose_pub_.getNumSubscribers() == 0)
-    return;
-  const ParticleFilter& pf = processor_.filter();
-  geometry_msgs::PoseArray cloud;
-  cloud.header.frame_id = params_.map_frame;
-  cloud.header.stamp = stamp;
-  for (const Particle& p : pf.particles())
-    cloud.poses.push_back(toPose(p.pose));
-  particles_pub_.publish(cloud);
-
-  geometry_msgs::PoseWithCovarianceStamped pose;
-  pose.header = cloud.header;
-  pose.pose.pose = toPose(pf.bestPose());
-  const auto c = pf.covariance();
-  const int idx[3] = {0, 1, 5};  // x, y, yaw in the 6x6 covariance
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k)
-      pose.pose.covariance[idx[r] * 6 + idx[k]] = c[r * 3 + k];
-  pose_pub_.publish(pose);
 }
 
 // --- render thread (MapSource) ---

@@ -22,6 +22,7 @@
 #include "latency_window.h"
 #include "map_publisher.h"
 #include "node_diagnostics.h"
+#include "particle_publisher.h"
 #include "scan_processor.h"
 #include "scan_receiver.h"
 
@@ -38,7 +39,6 @@ class SlamNode : private MapSource {
   // Processing thread.
   void processLoop();
   void handleScan(const sensor_msgs::LaserScan& scan);
-  void publishCloud(const ros::Time& stamp);
   // MapSource, for the render thread.
   std::vector<PosedScan> mapScans() override;
   std::vector<StampedPose> path() override;
@@ -74,7 +74,7 @@ class SlamNode : private MapSource {
   bool with_odom_ = true;    // GUARDED_BY(pose_mutex_)
   ros::Time last_tf_stamp_;  // GUARDED_BY(pose_mutex_)
 
-  ros::Publisher particles_pub_, pose_pub_;
+  std::unique_ptr<ParticlePublisher> particle_publisher_;  // processing thread
   ros::ServiceServer reset_srv_, pause_srv_;
   // Wall timers all: on simulated time roscpp polls its ROS-time timers every
   // millisecond, which cost more CPU than the filter on a bag played at -r 2.

@@ -170,7 +170,8 @@ void visitParams(NodeParams& p, F&& f) {
   f("occupied_peak_radius", p.occupied_peak_radius, "cells", closed(0, 20),
     "neighbourhood of that peak");
   f("map_update_interval", p.map_update_interval, "s", positive(3600.0),
-    "period of map publication (wall clock, also on simulated time)");
+    "period of map publication (wall clock, also on simulated time): drawn and sent only when "
+    "changed and subscribed");
   f("transform_publish_period", p.transform_publish_period, "s", positive(10.0),
     "period of the map->odom tf (wall clock, also on simulated time)");
   f("transform_tolerance", p.transform_tolerance, "s", closed(0.0, 10.0),
