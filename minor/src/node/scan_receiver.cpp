@@ -55,6 +55,8 @@ ScanReceiver::ScanReceiver(ros::NodeHandle nh, tf2_ros::Buffer& tf, const Option
     : tf_(tf), options_(options), on_base_frame_(std::move(on_base_frame)), wait_(options.wait) {
   wait_.setFrames({options_.base_frame, options_.odom_frame, options_.use_odom});
   nh.setCallbackQueue(&queue_);
+  // tf first, so that scans find as much of it as can be had.
+  listener_ = std::make_unique<tf2_ros::TransformListener>(tf_, nh, false);
   rate_start_ = ros::WallTime::now();
   sub_ = nh.subscribe<sensor_msgs::LaserScan>(options_.topic, kSubscriberQueue,
                                               [this](const Scan& scan) { onScan(scan); });
@@ -71,6 +73,7 @@ ScanReceiver::~ScanReceiver() {
 void ScanReceiver::stop() {
   tf_._removeTransformsChangedListener(tf_changed_);
   spinner_->stop();
+  listener_.reset();
   queue_.removeByID(reinterpret_cast<uint64_t>(this));
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -177,8 +180,8 @@ void ScanReceiver::onScan(const Scan& scan) {
 }
 
 void ScanReceiver::onTfChanged() {
-  // tf2's listener thread, once per transform: post one re-check at a time, and
-  // none while no scan waits.
+  // Once per transform (on the receive thread, from the listener's callback): one
+  // re-check after the message, none while no scan waits.
   if (waiting_ == 0 || check_posted_.exchange(true))
     return;
   queue_.addCallback(boost::make_shared<FunctionCallback>([this] {

@@ -3,9 +3,11 @@
 // scan until tf can place it. Ready scans come out of next(), oldest first, for
 // whoever processes them; nothing here knows what they are used for.
 //
-// Threads: the subscriber, the tf re-checks and the fallback timer run on the
-// receiver's own callback queue and spinner (the receive thread). tf2's listener
-// thread only posts a re-check (atomics, no lock). next() is the consumer's;
+// Threads: the scan subscriber, tf's (the receiver owns the TransformListener
+// that fills the buffer, so that a tf message and the re-check it causes run on
+// one thread, not two woken in turn), the re-checks and the fallback timer all
+// run on the receiver's own callback queue and spinner (the receive thread).
+// next() is the consumer's;
 // counts(), baseFrame(), setPaused() and clearReady() may be called from any
 // thread. Everything below mutex_ is guarded by it.
 #pragma once
@@ -22,6 +24,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 #include "tf_wait_queue.h"
 
@@ -88,6 +91,7 @@ class ScanReceiver {
   Options options_;
   BaseFrameCallback on_base_frame_;
   ros::CallbackQueue queue_;
+  std::unique_ptr<tf2_ros::TransformListener> listener_;
   std::unique_ptr<ros::AsyncSpinner> spinner_;
   ros::Subscriber sub_;
   ros::WallTimer timer_;

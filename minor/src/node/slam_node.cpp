@@ -44,7 +44,6 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
       pnh_(pnh),
       params_(params),
       tf_buffer_(ros::Duration(30.0)),
-      tf_listener_(tf_buffer_),
       processor_(params, ScanProcessor::Mode::kLive) {
   with_odom_ = params_.slam.use_odom;
   particle_publisher_ = std::make_unique<ParticlePublisher>(nh_, params_.map_frame);

@@ -17,7 +17,6 @@
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
-#include <tf2_ros/transform_listener.h>
 
 #include "latency_window.h"
 #include "map_publisher.h"
@@ -55,7 +54,6 @@ class SlamNode : private MapSource {
   ros::NodeHandle nh_, pnh_;
   const NodeParams params_;
   tf2_ros::Buffer tf_buffer_;
-  tf2_ros::TransformListener tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
 
   // The processor and what is read from it; held while a scan is processed
