@@ -135,24 +135,7 @@ void ScanReceiver::onScan(const Scan& scan) {
   have_seq_ = seq != 0;
   last_seq_ = seq;
   const ros::WallTime wall = ros::WallTime::now();
-  if (first_scan_wall_.isZero())
-    first_scan_wall_ = wall;
-  const bool grace_over = (wall - first_scan_wall_).toSec() > kStartupGrace;
-  const std::string& base = wait_.frames().base;
-  if (!tf_._frameExists(scan->header.frame_id)) {
-    if (grace_over)
-      ROS_WARN_THROTTLE(5.0, "minor: scan frame '%s' is unknown to tf (no transform to %s)",
-                        scan->header.frame_id.c_str(), base.c_str());
-  } else if (!base_checked_ && grace_over) {
-    // The configured base frame has had its chance: follow the laser's parent.
-    base_checked_ = true;
-    std::string note;
-    if (const auto parent = baseFrameFallback(tf_, base, scan->header.frame_id, &note)) {
-      ROS_WARN("minor: %s", note.c_str());
-      on_base_frame_(*parent);
-      setFrames(*parent, wait_.frames().with_odom);
-    }
-  }
+  checkFrame(*scan, wall);
   // tf2 adds its cache length to a stamp and throws when that leaves ros::Time's
   // range; a stamp far ahead of the data's clock would never be placed either.
   const ros::Time now = ros::Time::now();
@@ -177,6 +160,27 @@ void ScanReceiver::onScan(const Scan& scan) {
     newest_stamp_ = scan->header.stamp;
   wait_.add(scan);
   release();
+}
+
+void ScanReceiver::checkFrame(const sensor_msgs::LaserScan& scan, const ros::WallTime& wall) {
+  if (first_scan_wall_.isZero())
+    first_scan_wall_ = wall;
+  const bool grace_over = (wall - first_scan_wall_).toSec() > kStartupGrace;
+  const std::string& base = wait_.frames().base;
+  if (!tf_._frameExists(scan.header.frame_id)) {
+    if (grace_over)
+      ROS_WARN_THROTTLE(5.0, "minor: scan frame '%s' is unknown to tf (no transform to %s)",
+                        scan.header.frame_id.c_str(), base.c_str());
+  } else if (!base_checked_ && grace_over) {
+    // The configured base frame has had its chance: follow the laser's parent.
+    base_checked_ = true;
+    std::string note;
+    if (const auto parent = baseFrameFallback(tf_, base, scan.header.frame_id, &note)) {
+      ROS_WARN("minor: %s", note.c_str());
+      on_base_frame_(*parent);
+      setFrames(*parent, wait_.frames().with_odom);
+    }
+  }
 }
 
 void ScanReceiver::onTfChanged() {

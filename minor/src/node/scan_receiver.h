@@ -79,6 +79,8 @@ class ScanReceiver {
 
  private:
   void onScan(const Scan& scan);
+  /// Warns of a frame tf does not know; falls back to the laser's parent frame.
+  void checkFrame(const sensor_msgs::LaserScan& scan, const ros::WallTime& wall);
   /// Re-checks the waiting scans against tf (receive thread, mutex_ held).
   void release();
   void onTfChanged();
