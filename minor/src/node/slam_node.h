@@ -1,9 +1,11 @@
 // The ROS shell around the PF-TinySLAM core, as wiring over parts with one job
 // each: the ScanReceiver (subscription, drops by cause, the tf wait) hands
-// placed scans to the processing thread here, which runs the ScanProcessor; the
-// MapPublisher draws, publishes and saves the map on its own thread; the main
-// queue publishes map->odom, the particles and diagnostics, and answers ~reset
-// and ~pause.
+// placed scans to the processing thread here, which runs the ScanProcessor and
+// the ParticlePublisher; the MapPublisher draws, publishes and saves the map on
+// its own thread; the main queue publishes map->odom and the NodeDiagnostics,
+// and answers ~reset and ~pause. Locks: state_mutex_ before pose_mutex_; the
+// receiver's base-frame callback takes state_mutex_ under the receiver's lock,
+// and nothing holding state_mutex_ calls into the receiver.
 #pragma once
 
 #include <memory>
