@@ -54,7 +54,7 @@ class MapOnDemandCheck(unittest.TestCase):
         cls.mapped = wait_for(lambda: (probe.count(PROCESSED) or 0) >= 15, WAIT)
         probe.next_diagnostics()
         probe.next_diagnostics()
-        cls.drawn_unwatched = int(probe.value(DRAWN))
+        cls.drawn_unwatched = int(probe.value(DRAWN) or -1)  # -1: not reported
         cls.subscribed = time.time()
         cls.maps = Receiver("map", OccupancyGrid)
         cls.meta = Receiver("map_metadata", MapMetaData)
