@@ -134,7 +134,13 @@ bool MapPublisher::saveMap(std::string* message) {
   for (const PosedScan& s : renderer_.cast())
     path.emplace_back(s.pose.x, s.pose.y);
   // Streamed from the tiles over the cells reached (/map has slack around them).
-  return saveMapFiles(occupancyRows(renderer_.grid()), grid, options_.map_file, path, message);
+  OccupancyRows rows = occupancyRows(renderer_.grid());
+  // The map frame is the base's pose at the first processed scan: its stamp lets a
+  // scorer place the map in the world from a recorded ground truth.
+  const std::vector<StampedPose> poses = source_.path();
+  if (!poses.empty())
+    rows.first_scan_stamp = poses.front().stamp;
+  return saveMapFiles(rows, grid, options_.map_file, path, message);
 }
 
 bool MapPublisher::saveTrajectory(std::string* message) {

@@ -15,6 +15,7 @@ import time
 import unittest
 
 import numpy as np
+import yaml
 import rospy
 import rostest
 import tf2_ros
@@ -250,6 +251,12 @@ class SlamNodeCheck(unittest.TestCase):
             self.assertGreater(os.path.getsize(self.map_file + ext), 0)
         loaded = load_map(self.map_file + ".yaml")
         self.assertAlmostEqual(loaded.resolution, info.resolution, places=5)
+        # When the map frame was the base's pose, for a scorer: a stamp of this run.
+        with open(self.map_file + ".yaml") as f:
+            stamp = yaml.safe_load(f).get("first_scan_stamp")
+        self.assertIsNotNone(stamp, "the saved YAML has no first_scan_stamp")
+        self.assertGreater(float(stamp), 0.0)
+        self.assertLessEqual(float(stamp), rospy.Time.now().to_sec())
         # /map carries slack around the cells reached (so that it grows rarely);
         # the file holds exactly those cells. Same cells at the same places.
         dx = int(round((loaded.origin[0] - info.origin.position.x) / info.resolution))
