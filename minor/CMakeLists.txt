@@ -60,6 +60,9 @@ add_library(${PROJECT_NAME}_core
   src/core/resampler.cpp
   src/core/scan_matcher.cpp
   src/core/sensor_model.cpp
+  src/core/slam_option_fields.cpp
+  src/core/slam_state.cpp
+  src/core/state_file.cpp
   src/core/thread_pool.cpp
   src/core/trajectory_map.cpp
 )

@@ -48,6 +48,14 @@ class LoopBackEnd {
   /// What the map users see and the trajectory are drawn from.
   std::vector<PosedScan> globalHistory(const ParticleFilter& filter) const;
 
+  /// The optimised poses globalHistory() lays over the filter's (empty when the
+  /// filter follows the graph): with the closures, what a saved state keeps.
+  std::vector<Pose2D> optimizedPoses() const;
+  /// Forgets what it had (as reset()) and takes a saved run's closures,
+  /// optimised poses and figures; the next search starts from them.
+  void restore(const std::vector<LoopClosure>& closures, const std::vector<Pose2D>& optimized,
+               const LoopStats& stats);
+
   LoopStats stats() const;
   std::vector<LoopClosure> closures() const;
   /// Live: searches whose result came later than apply_delay updates.

@@ -16,6 +16,7 @@
 #include "minor/particle_filter.h"
 #include "minor/pose2d.h"
 #include "minor/slam_options.h"
+#include "minor/slam_state.h"
 
 namespace minor {
 
@@ -52,6 +53,38 @@ class Mapper {
   /// written is what slam_offline writes. Mapping may go on afterwards.
   void finish();
 
+  /// What is needed to go on mapping later: finishes first (as a map save does)
+  /// unless nothing was added since the last finish(), so that the state holds
+  /// the optimised graph and the map just written is the state's.
+  SlamState captureState();
+
+  /// Replaces everything with a saved run's state and goes on mapping from it:
+  /// every particle becomes its best particle, the pose graph and its closures
+  /// are the saved ones (new scans close loops onto the old submaps). The first
+  /// scan after it is the robot's first in the loaded map:
+  /// - without `initial_pose`, when its odometry follows the saved run's within
+  ///   kResumeMaxGap (the same run, or a bag split in two), mapping simply goes on;
+  /// - otherwise the robot is taken to stand at `initial_pose` (by default where
+  ///   the run stopped), odometry is re-anchored there (as over a jump), the scan
+  ///   is matched against the loaded grid from there, and the particles start
+  ///   around the match; that scan is then the first update of the new part.
+  /// False, with the reason and nothing changed, when the state cannot be
+  /// continued with these options (another resolution); `differences` lists the
+  /// other options that differ from the saved ones.
+  bool restore(const SlamState& state, const std::optional<Pose2D>& initial_pose,
+               std::vector<std::string>* differences, std::string* error);
+
+  /// How the last resume went (restore() and its first scan).
+  struct ResumeReport {
+    bool resumed = false;       // restore() succeeded since the last reset
+    bool pending = false;       // its first scan has not come yet
+    bool continued = false;     // that scan followed the saved odometry
+    Pose2D start;               // where the robot was taken to stand
+    Pose2D localized;           // where the first scan's match put it
+    std::optional<double> fit;  // that match's normalised fit (0 best), if it ran
+  };
+  const ResumeReport& resumeReport() const { return resume_; }
+
   /// The best history with the poses the pose graph gives them: what the map
   /// users see is drawn from (the filter's own history without loop closure).
   std::vector<PosedScan> globalHistory() const { return loop_.globalHistory(filter_); }
@@ -81,12 +114,21 @@ class Mapper {
   /// until the next update: matching now or later gives the same pose.
   void flushTracking();
 
+  /// Without an initial pose, a resumed run's first scan continues the saved
+  /// odometry when it comes at most this long after the saved run's last scan.
+  static constexpr double kResumeMaxGap = 1.0;  // s
+
   /// A pose at every scan recorded since the start (or the last reset): the
   /// filter's at updates, tracked or odometry motion in between, bent to meet
   /// the next update (denseTrajectory).
   std::vector<StampedPose> trajectory();
 
  private:
+  /// Updates the filter with a scan that passed the gates.
+  Outcome update(ScanInput scan, const std::optional<Pose2D>& raw_odom);
+  /// A resumed run's first scan when it does not simply continue (restore()).
+  Outcome resumeAt(ScanInput scan, const std::optional<Pose2D>& raw_odom);
+
   ParticleFilter filter_;
   UpdateResult last_update_;
   Pose2D map_to_odom_;
@@ -105,6 +147,9 @@ class Mapper {
   std::vector<std::array<double, 9>> information_;  // each update's match curvature
   LoopBackEnd loop_;
   bool live_;
+  std::optional<Pose2D> resume_pose_;  // explicit initial pose of a pending resume
+  ResumeReport resume_;
+  bool finished_ = false;  // finish() ran and no update came since
 };
 
 }  // namespace minor

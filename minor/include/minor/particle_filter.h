@@ -81,6 +81,31 @@ class ParticleFilter {
   /// from them; every particle becomes that particle, at its newest pose.
   void adoptCorrected(const std::vector<Pose2D>& poses, const OccupancyGrid& map);
 
+  /// The odometry and time of the last update and the best particle's last
+  /// motion: with its history and map, what the filter needs to go on later.
+  struct Continuation {
+    Pose2D last_motion;
+    std::optional<Pose2D> odom;  // at the last update
+    double stamp = 0.0;          // s, of the last update
+    double interval = 0.0;       // s, between the last two updates
+  };
+  Continuation continuation() const;
+
+  /// A saved run's best particle, for every particle: its history (`poses` and
+  /// `scans`, one per update, oldest first), its matching grid and `c`. Nothing
+  /// is changed when the two lists differ in length or are empty.
+  void restore(const std::vector<StampedPose>& poses,
+               const std::vector<std::shared_ptr<const CompactScan>>& scans,
+               const OccupancyGrid& map, const Continuation& c);
+
+  /// Moves every particle to about `pose`, the first exactly, the others
+  /// spread by Gaussians of `spread_xy` (m) and `spread_theta` (rad), with equal
+  /// weights, and takes `odom` at `stamp` as the odometry they stand at: the
+  /// next update matches from there (a resumed run's first scan). The history
+  /// and the maps are kept.
+  void relocate(const Pose2D& pose, const std::optional<Pose2D>& odom, double stamp,
+                double spread_xy, double spread_theta);
+
   const SlamOptions& options() const { return options_; }
   bool initialized() const { return initialized_; }
   size_t scanCount() const { return scan_count_; }

@@ -247,6 +247,20 @@ void LoopBackEnd::reset() {
   late_ = 0;
 }
 
+std::vector<Pose2D> LoopBackEnd::optimizedPoses() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return optimized_;
+}
+
+void LoopBackEnd::restore(const std::vector<LoopClosure>& closures,
+                          const std::vector<Pose2D>& optimized, const LoopStats& stats) {
+  reset();
+  std::lock_guard<std::mutex> lock(mutex_);
+  closures_ = closures;
+  optimized_ = optimized;
+  stats_ = stats;
+}
+
 LoopStats LoopBackEnd::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return stats_;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "minor/scan_matcher.h"
+
 namespace minor {
 
 namespace {
@@ -36,12 +38,95 @@ void Mapper::reset() {
   tracked_.clear();
   information_.clear();
   loop_.reset();
+  resume_pose_.reset();
+  resume_ = ResumeReport();
+  finished_ = false;
+}
+
+SlamState Mapper::captureState() {
+  if (!finished_)
+    finish();
+  SlamState s;
+  s.options = filter_.options();
+  if (!filter_.initialized())
+    return s;
+  const std::vector<StampedPose> poses = filter_.bestTrajectory();
+  const std::vector<PosedScan> scans = filter_.bestScans();
+  s.nodes.resize(poses.size());
+  for (size_t i = 0; i < poses.size(); ++i) {
+    s.nodes[i].stamp = poses[i].stamp;
+    s.nodes[i].pose = poses[i].pose;
+    s.nodes[i].scan = scans[i].scan;
+    if (i < information_.size())
+      s.nodes[i].information = information_[i];
+  }
+  s.closures = loop_.closures();
+  s.optimized = loop_.optimizedPoses();
+  s.loop_stats = loop_.stats();
+  s.grid = filter_.best().map;
+  const ParticleFilter::Continuation c = filter_.continuation();
+  s.last_motion = c.last_motion;
+  s.filter_odom = c.odom;
+  s.filter_stamp = c.stamp;
+  s.filter_interval = c.interval;
+  s.scans = records_;
+  s.tracked = tracked_;
+  s.map_to_odom = map_to_odom_;
+  s.last_update_odom = last_update_odom_;
+  s.last_update_raw_odom = last_update_raw_odom_;
+  s.last_raw_odom = last_raw_odom_;
+  s.last_stamp = last_stamp_;
+  s.odom_fix = odom_fix_;
+  s.odom_fixed = odom_fixed_;
+  return s;
+}
+
+bool Mapper::restore(const SlamState& state, const std::optional<Pose2D>& initial_pose,
+                     std::vector<std::string>* differences, std::string* error) {
+  if (!checkResumeOptions(state.options, filter_.options(), differences, error))
+    return false;
+  if (state.nodes.empty()) {
+    if (error)
+      *error = "the state holds no node";
+    return false;
+  }
+  reset();
+  std::vector<StampedPose> poses(state.nodes.size());
+  std::vector<std::shared_ptr<const CompactScan>> scans(state.nodes.size());
+  information_.resize(state.nodes.size());
+  for (size_t i = 0; i < state.nodes.size(); ++i) {
+    poses[i] = {state.nodes[i].stamp, state.nodes[i].pose};
+    scans[i] = state.nodes[i].scan;
+    information_[i] = state.nodes[i].information;
+  }
+  ParticleFilter::Continuation c;
+  c.last_motion = state.last_motion;
+  c.odom = state.filter_odom;
+  c.stamp = state.filter_stamp;
+  c.interval = state.filter_interval;
+  filter_.restore(poses, scans, state.grid, c);
+  loop_.restore(state.closures, state.optimized, state.loop_stats);
+  records_ = state.scans;
+  tracked_ = state.tracked;
+  map_to_odom_ = state.map_to_odom;
+  last_update_odom_ = state.last_update_odom;
+  last_update_raw_odom_ = state.last_update_raw_odom;
+  last_raw_odom_ = state.last_raw_odom;
+  last_stamp_ = state.last_stamp;
+  odom_fix_ = state.odom_fix;
+  odom_fixed_ = state.odom_fixed;
+  resume_pose_ = initial_pose;
+  resume_.resumed = resume_.pending = true;
+  resume_.start = initial_pose ? *initial_pose : state.endPose();
+  finished_ = true;  // a state is captured finished
+  return true;
 }
 
 void Mapper::finish() {
   flushTracking();
   if (!filter_.initialized())
     return;
+  finished_ = true;
   const Pose2D before = filter_.bestPose();
   if (!loop_.finish(&filter_, information_))
     return;
@@ -56,6 +141,14 @@ Mapper::Outcome Mapper::addScan(ScanInput scan) {
   if (!o.use_odom)
     scan.odom.reset();
   const std::optional<Pose2D> raw_odom = scan.odom;
+  if (resume_.pending) {
+    resume_.pending = false;
+    const bool follows = !resume_pose_ && raw_odom && last_raw_odom_ && scan.stamp > last_stamp_ &&
+                         scan.stamp - last_stamp_ <= kResumeMaxGap;
+    if (!follows)
+      return resumeAt(std::move(scan), raw_odom);
+    resume_.continued = true;
+  }
   if (raw_odom) {
     if (last_raw_odom_) {
       const Pose2D d = last_raw_odom_->between(*raw_odom);
@@ -95,7 +188,42 @@ Mapper::Outcome Mapper::addScan(ScanInput scan) {
     }
   }
 
+  return update(std::move(scan), raw_odom);
+}
+
+Mapper::Outcome Mapper::resumeAt(ScanInput scan, const std::optional<Pose2D>& raw_odom) {
+  // The robot stood still (in odometry) since the saved run's last scan, as
+  // over a jump; where it stands in the map comes from the match below.
+  if (raw_odom) {
+    if (last_raw_odom_) {
+      odom_fix_ = odom_fix_.compose(*last_raw_odom_).compose(raw_odom->inverse());
+      odom_fixed_ = true;
+    }
+    last_raw_odom_ = raw_odom;
+    if (odom_fixed_)
+      scan.odom = odom_fix_.compose(*raw_odom);
+  }
+  last_stamp_ = scan.stamp;
+  Pose2D pose = resume_.start;
+  if (!scan.points.match.empty()) {
+    // A free climb (no odometry prior) on the loaded grid: the start may be off
+    // by a few decimetres and degrees.
+    Rng rng(mixSeed(filter_.options().seed ^ 0x524553554D45ULL));
+    const MatchResult m =
+        matchScan(filter_.best().map, scan.points.match, pose, filter_.options().matcher, &rng);
+    pose = m.pose;
+    if (m.fit.valid())
+      resume_.fit = m.fit.normalized();
+  }
+  resume_.localized = pose;
+  const double res = filter_.options().resolution;
+  filter_.relocate(pose, scan.odom, scan.stamp, res, 0.5 * res);
+  return update(std::move(scan), raw_odom);
+}
+
+Mapper::Outcome Mapper::update(ScanInput scan, const std::optional<Pose2D>& raw_odom) {
   flushTracking();
+  finished_ = false;
   last_update_ = filter_.addPoints(scan.points, scan.stamp, scan.odom);
   records_.push_back({scan.stamp, scan.odom, true});
   if (scan.odom)

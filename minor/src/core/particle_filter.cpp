@@ -235,6 +235,59 @@ void ParticleFilter::adoptCorrected(const std::vector<Pose2D>& poses, const Occu
   neff_ = static_cast<double>(particles_.size());
 }
 
+ParticleFilter::Continuation ParticleFilter::continuation() const {
+  Continuation c;
+  c.last_motion = particles_[best_].last_motion;
+  c.odom = last_odom_;
+  c.stamp = last_stamp_;
+  c.interval = last_interval_;
+  return c;
+}
+
+void ParticleFilter::restore(const std::vector<StampedPose>& poses,
+                             const std::vector<std::shared_ptr<const CompactScan>>& scans,
+                             const OccupancyGrid& map, const Continuation& c) {
+  if (poses.empty() || poses.size() != scans.size())
+    return;
+  std::shared_ptr<const TrajectoryNode> history;
+  for (size_t i = 0; i < poses.size(); ++i)
+    history = std::make_shared<const TrajectoryNode>(
+        TrajectoryNode{poses[i].stamp, poses[i].pose, history, scans[i]});
+  Particle p;
+  p.pose = poses.back().pose;
+  p.last_motion = c.last_motion;
+  p.map = map;
+  p.history = std::move(history);
+  for (auto& q : particles_)
+    releaseHistory(&q.history);
+  particles_.assign(particles_.size(), p);
+  last_odom_ = c.odom;
+  last_stamp_ = c.stamp;
+  last_interval_ = c.interval;
+  initialized_ = true;
+  scan_count_ = poses.size();
+  best_ = 0;
+  neff_ = static_cast<double>(particles_.size());
+}
+
+void ParticleFilter::relocate(const Pose2D& pose, const std::optional<Pose2D>& odom, double stamp,
+                              double spread_xy, double spread_theta) {
+  Rng rng(mixSeed(options_.seed ^ 0x52454C4F43415445ULL));
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    Particle& p = particles_[i];
+    p.pose = i == 0 ? pose
+                    : pose.compose(Pose2D(rng.normal(spread_xy), rng.normal(spread_xy),
+                                          rng.normal(spread_theta)));
+    p.last_motion = Pose2D();
+    p.log_weight = 0.0;
+  }
+  last_odom_ = odom;
+  last_stamp_ = stamp;
+  last_interval_ = 0.0;
+  best_ = 0;
+  neff_ = static_cast<double>(particles_.size());
+}
+
 void ParticleFilter::resample(std::vector<double>* weights, uint64_t scan_seed) {
   Rng rng(mixSeed(scan_seed ^ 0x5245534D504C45ULL));
   const std::vector<int> parents = lowVarianceResample(*weights, rng.uniform());
