@@ -87,6 +87,7 @@ add_library(${PROJECT_NAME}_ros
   src/node/scan_processor.cpp
   src/node/slam_node.cpp
   src/node/slam_params.cpp
+  src/node/slam_state_io.cpp
 )
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES}
   ${YAML_CPP_LIBRARIES})

@@ -57,6 +57,8 @@ void OfflineRunner::processScan(const sensor_msgs::LaserScan& scan) {
       params_.base_frame = *parent;
     }
     processor_ = std::make_unique<ScanProcessor>(params_, ScanProcessor::Mode::kOffline);
+    if (before_first_scan_)
+      before_first_scan_(&processor_->mapper());
   }
   ++counts_.scans;
   showProgress(false);

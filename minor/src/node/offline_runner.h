@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,6 +36,9 @@ class OfflineRunner {
     kQuiet,
   };
   void setProgress(Progress p) { progress_ = p; }
+  /// Called with the mapper once it exists, before the first scan reaches it
+  /// (a resumed run restores it there).
+  void setBeforeFirstScan(std::function<void(Mapper*)> f) { before_first_scan_ = std::move(f); }
 
   /// Plays every bag, in order, into one run. Returns false with a message when
   /// a bag cannot be read or lacks the scan topic or tf.
@@ -64,6 +68,7 @@ class OfflineRunner {
   OfflineCounts counts_;
   double wall_time_ = 0.0;
   Progress progress_ = Progress::kAuto;
+  std::function<void(Mapper*)> before_first_scan_;
   bool terminal_ = false;
   size_t total_scans_ = 0;
   std::chrono::steady_clock::time_point start_, last_progress_;

@@ -4,15 +4,18 @@
 //
 //   slam_offline --bag FILE [--bag FILE ...] --out DIR [--params FILE.yaml]
 //                [--scan-topic /scan] [--progress | --quiet] [_name:=value ...]
+//                [--load-state FILE [--initial-pose X,Y,YAW]] [--save-state FILE]
 //   slam_offline --print-params | --print-params-markdown | --print-gmapping-markdown
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "gmapping_names.h"
+#include "minor/atomic_file.h"
 #include "offline_runner.h"
 #include "param_source.h"
 #include "slam_params.h"
+#include "slam_state_io.h"
 
 namespace {
 
@@ -20,8 +23,14 @@ void usage() {
   std::cerr
       << "usage: slam_offline --bag FILE [--bag FILE ...] --out DIR [--params FILE.yaml]\n"
          "                    [--scan-topic /scan] [--progress | --quiet] [_name:=value ...]\n"
+         "                    [--load-state FILE [--initial-pose X,Y,YAW]] [--save-state FILE]\n"
          "  --progress  a progress line every 10 s (on a terminal: rewritten every 2 s)\n"
          "  --quiet     no progress line\n"
+         "  --save-state FILE    write the state to go on from (pose graph, scans, grid,\n"
+         "                       parameters) at the end of the run\n"
+         "  --load-state FILE    resume a saved state before the first scan\n"
+         "  --initial-pose X,Y,YAW  where the robot stands at the first scan (m, m, rad,\n"
+         "                       map frame); default: where the saved run stopped\n"
          "       slam_offline --print-params | --print-params-markdown | "
          "--print-gmapping-markdown\n";
 }
@@ -29,6 +38,7 @@ void usage() {
 struct Arguments {
   std::vector<std::string> bags;
   std::string out_dir, params_file, scan_topic = "/scan";
+  std::string save_state, load_state, initial_pose;
   std::vector<std::pair<std::string, std::string>> overrides;
   bool print_params = false, print_markdown = false, print_gmapping = false, help = false;
   minor::OfflineRunner::Progress progress = minor::OfflineRunner::Progress::kAuto;
@@ -59,6 +69,15 @@ bool parseArguments(int argc, char** argv, Arguments* args) {
         return false;
     } else if (a == "--scan-topic") {
       if (!next("a topic", &args->scan_topic))
+        return false;
+    } else if (a == "--save-state") {
+      if (!next("a file", &args->save_state))
+        return false;
+    } else if (a == "--load-state") {
+      if (!next("a file", &args->load_state))
+        return false;
+    } else if (a == "--initial-pose") {
+      if (!next("X,Y,YAW", &args->initial_pose))
         return false;
     } else if (a == "--progress") {
       args->progress = minor::OfflineRunner::Progress::kLines;
@@ -141,8 +160,43 @@ int main(int argc, char** argv) {
     std::cerr << "slam_offline: " << error << "\n";
     return 2;
   }
+  if (!args.save_state.empty()) {
+    const minor::AtomicFile probe(args.save_state);
+    if (!probe.ok()) {
+      std::cerr << "slam_offline: " << probe.error() << "\n";
+      return 2;
+    }
+  }
+  // A state to resume is read and checked before the bag, and restored before
+  // its first scan.
+  minor::ResumeSource resume;
+  std::optional<minor::Pose2D> initial_pose;
+  if (!args.initial_pose.empty()) {
+    minor::Pose2D pose;
+    if (args.load_state.empty() || !minor::parsePose(args.initial_pose, &pose, &error)) {
+      std::cerr << "slam_offline: "
+                << (args.load_state.empty() ? "--initial-pose needs --load-state" : error) << "\n";
+      return 2;
+    }
+    initial_pose = pose;
+  }
+  if (!args.load_state.empty()) {
+    if (!minor::loadResumeSource(args.load_state, params.slam, &resume, &error)) {
+      std::cerr << "slam_offline: " << error << "\n";
+      return 2;
+    }
+    for (const std::string& note : resume.notes)
+      std::cerr << "slam_offline: warning: " << note << "\n";
+  }
   minor::OfflineRunner runner(params);
   runner.setProgress(args.progress);
+  minor::Mapper* mapper = nullptr;
+  runner.setBeforeFirstScan([&](minor::Mapper* m) {
+    mapper = m;
+    std::string why;
+    if (!args.load_state.empty() && !minor::resumeMapper(resume, initial_pose, m, &why))
+      std::cerr << "slam_offline: " << why << "\n";
+  });
   if (!runner.play(args.bags, args.scan_topic, &error)) {
     std::cerr << "slam_offline: " << error << "\n";
     return 2;
@@ -160,6 +214,16 @@ int main(int argc, char** argv) {
     return 4;
   }
   std::cout << summary;
+  if (!args.load_state.empty())
+    std::cerr << "slam_offline: "
+              << minor::describeResume(resume, processor->mapper().resumeReport()) << "\n";
+  if (!args.save_state.empty()) {
+    std::string message;
+    const bool saved = mapper && minor::saveMapperState(mapper, args.save_state, &message);
+    std::cerr << "slam_offline: " << message << "\n";
+    if (!saved)
+      return 4;
+  }
   // Say when the map may be wrong: closures that the optimised graph could not
   // agree with were disabled (two places taken for one, or odometry that failed).
   const minor::LoopStats loop = processor->mapper().loopStats();

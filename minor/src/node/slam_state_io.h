@@ -1,0 +1,42 @@
+// Saved state for the two front ends (the node and slam_offline): reading a
+// state file and checking it against the run's parameters before the first
+// scan, resuming the mapper from it, writing the mapper's state, and the lines
+// that tell the user what happened. The format itself is the core's
+// (minor/slam_state.h).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "minor/mapper.h"
+#include "minor/slam_state.h"
+
+namespace minor {
+
+/// "X,Y,YAW" (m, m, rad), as --initial-pose and the node's parameters give it.
+bool parsePose(const std::string& text, Pose2D* pose, std::string* error);
+
+/// A state file read and found fit for a run with `options`: `notes` say what
+/// differs from the saved run (parameters, names this build does not know).
+struct ResumeSource {
+  std::string path;
+  SlamState state;
+  std::vector<std::string> notes;
+};
+bool loadResumeSource(const std::string& path, const SlamOptions& options, ResumeSource* out,
+                      std::string* error);
+
+/// Restores `mapper` from a loaded state; `initial_pose` as Mapper::restore.
+bool resumeMapper(const ResumeSource& source, const std::optional<Pose2D>& initial_pose,
+                  Mapper* mapper, std::string* error);
+
+/// Captures the mapper's state (finishing it first) and writes it atomically;
+/// `message` says what was written, or why not.
+bool saveMapperState(Mapper* mapper, const std::string& path, std::string* message);
+
+/// One line on a resume: how many nodes it went on from, and how its first scan
+/// placed the robot.
+std::string describeResume(const ResumeSource& source, const Mapper::ResumeReport& report);
+
+}  // namespace minor
