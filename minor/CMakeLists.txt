@@ -113,6 +113,7 @@ catkin_install_python(PROGRAMS
   scripts/autodrive
   scripts/benchmark_live
   scripts/benchmark_radish
+  scripts/benchmark_state
   scripts/demo_recorder
   scripts/benchmark_sim
   scripts/benchmark_worlds
