@@ -69,3 +69,4 @@ tf_wait_tolerance: 0.5
 odom_wait: 3
 map_file: ~/minor_map
 save_map_on_exit: false
+state_file: ""

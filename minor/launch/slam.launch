@@ -15,6 +15,7 @@
   <arg name="use_sim_time" default="false" doc="run the simulator on simulated time"/>
   <arg name="speed" default="1.0" doc="simulated seconds per wall second (with use_sim_time)"/>
   <arg name="seed" default="-1" doc="simulator noise seed (-1: random)"/>
+  <arg name="state" default="" doc="saved state to resume mapping from (~save_state, slam_offline --save-state); empty: a new map"/>
 
   <include file="$(find minor)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -27,6 +28,7 @@
     <arg name="use_odom" value="$(arg use_odom)"/>
     <arg name="particles" value="$(arg particles)"/>
     <arg name="params" value="$(arg params)"/>
+    <arg name="state" value="$(arg state)"/>
   </include>
 
   <node if="$(arg autodrive)" pkg="minor" type="autodrive" name="autodrive" output="screen">

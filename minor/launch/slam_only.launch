@@ -13,6 +13,7 @@
   <arg name="seed" default="" doc="random seed; empty: the params file's"/>
   <arg name="map_file" default="" doc="base path written by ~save_map; empty: the params file's (~/minor_map)"/>
   <arg name="save_map_on_exit" default="" doc="true/false: save map and trajectory on shutdown; empty: the params file's"/>
+  <arg name="state" default="" doc="saved state to resume mapping from (sets state_file); empty: the params file's (a new map)"/>
   <arg name="use_sim_time" default="" doc="true/false: set /use_sim_time (true for a bag played with --clock); empty: leave it"/>
 
   <param if="$(eval arg('use_sim_time') != '')" name="/use_sim_time" value="$(arg use_sim_time)"/>
@@ -27,6 +28,7 @@
     <param if="$(eval arg('seed') != '')" name="seed" value="$(arg seed)"/>
     <param if="$(eval arg('map_file') != '')" name="map_file" value="$(arg map_file)"/>
     <param if="$(eval arg('save_map_on_exit') != '')" name="save_map_on_exit" value="$(arg save_map_on_exit)"/>
+    <param if="$(eval arg('state') != '')" name="state_file" value="$(arg state)"/>
     <remap from="scan" to="$(arg scan_topic)"/>
   </node>
 

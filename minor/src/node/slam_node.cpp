@@ -4,6 +4,7 @@
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 
+#include "map_files.h"
 #include "msg_conversion.h"
 
 namespace minor {
@@ -41,7 +42,8 @@ MapPublisher::Options publisherOptions(const NodeParams& p) {
 
 }  // namespace
 
-SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& params)
+SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& params,
+                   const ResumeSource* resume)
     : nh_(nh),
       pnh_(pnh),
       params_(params),
@@ -53,6 +55,7 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
   pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", 1);
   reset_srv_ = pnh_.advertiseService("reset", &SlamNode::resetService, this);
   pause_srv_ = pnh_.advertiseService("pause", &SlamNode::pauseService, this);
+  save_state_srv_ = pnh_.advertiseService("save_state", &SlamNode::saveStateService, this);
   tf_timer_ = nh_.createWallTimer(ros::WallDuration(params_.transform_publish_period),
                                   &SlamNode::publishTransform, this);
   // Wall time: diagnostics and the clock watchdog must run when /clock does not.
@@ -63,6 +66,24 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
       std::make_unique<NodeDiagnostics>([this] { return snapshot(); }, params_.slam.loop.enabled);
   map_publisher_ = std::make_unique<MapPublisher>(nh_, pnh_, publisherOptions(params_),
                                                   static_cast<MapSource&>(*this));
+  if (resume) {
+    std::string error;
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    // Checked when it was read: only options changed since could refuse it.
+    if (resumeMapper(*resume, std::nullopt, &processor_.mapper(), &error)) {
+      for (const std::string& note : resume->notes)
+        ROS_WARN("minor: %s", note.c_str());
+      ROS_INFO("minor: %s; the robot is taken to stand where that run stopped",
+               describeResume(*resume, processor_.mapper().resumeReport()).c_str());
+      {
+        std::lock_guard<std::mutex> pose(pose_mutex_);
+        map_to_odom_ = processor_.mapToOdom();
+      }
+      map_publisher_->markChanged();
+    } else {
+      ROS_ERROR("minor: %s; mapping a new map", error.c_str());
+    }
+  }
   receiver_ = std::make_unique<ScanReceiver>(nh_, tf_buffer_, receiverOptions(params_),
                                              [this](const std::string& base) {
                                                std::lock_guard<std::mutex> lock(state_mutex_);
@@ -208,6 +229,26 @@ std::vector<StampedPose> SlamNode::trajectoryToSave() {
 }
 
 // --- main thread ---
+
+bool SlamNode::saveStateService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  const std::string path =
+      expandHome(params_.state_file.empty() ? params_.map_file + ".state" : params_.state_file);
+  SlamState state;
+  {
+    // Captured under the lock (a last search and optimisation, as ~save_map
+    // does); written without it, so that scans do not wait for the disk.
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    state = processor_.mapper().captureState();
+    std::lock_guard<std::mutex> pose(pose_mutex_);
+    map_to_odom_ = processor_.mapToOdom();
+  }
+  res.success = writeState(state, path, &res.message);
+  if (res.success)
+    ROS_INFO("minor: %s", res.message.c_str());
+  else
+    ROS_ERROR("minor: ~save_state failed: %s", res.message.c_str());
+  return true;
+}
 
 void SlamNode::publishTransform(const ros::WallTimerEvent&) {
   geometry_msgs::TransformStamped t;

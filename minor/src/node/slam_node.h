@@ -24,12 +24,16 @@
 #include "node_diagnostics.h"
 #include "scan_processor.h"
 #include "scan_receiver.h"
+#include "slam_state_io.h"
 
 namespace minor {
 
 class SlamNode : private MapSource {
  public:
-  SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& params);
+  /// With `resume`, the mapper goes on from that saved state (read and checked
+  /// before, see loadResumeSource) instead of starting a new map.
+  SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& params,
+           const ResumeSource* resume = nullptr);
   ~SlamNode() override;
   SlamNode(const SlamNode&) = delete;
   SlamNode& operator=(const SlamNode&) = delete;
@@ -50,6 +54,7 @@ class SlamNode : private MapSource {
   void onWallTick(const ros::WallTimerEvent&);
   bool resetService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
   bool pauseService(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  bool saveStateService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
   NodeSnapshot snapshot();
 
   ros::NodeHandle nh_, pnh_;
@@ -75,7 +80,7 @@ class SlamNode : private MapSource {
   ros::Time last_tf_stamp_;  // GUARDED_BY(pose_mutex_)
 
   ros::Publisher particles_pub_, pose_pub_;
-  ros::ServiceServer reset_srv_, pause_srv_;
+  ros::ServiceServer reset_srv_, pause_srv_, save_state_srv_;
   // Wall timers all: on simulated time roscpp polls its ROS-time timers every
   // millisecond, which cost more CPU than the filter on a bag played at -r 2.
   ros::WallTimer tf_timer_, wall_timer_;

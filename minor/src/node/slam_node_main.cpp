@@ -1,9 +1,13 @@
 // slam_node: PF-TinySLAM on `scan`, publishing `map` and the map->odom tf.
+#include <unistd.h>
+
 #include <cstdio>
+#include <memory>
 
 #include <ros/ros.h>
 
 #include "gmapping_names.h"
+#include "map_files.h"
 #include "slam_node.h"
 
 int main(int argc, char** argv) {
@@ -26,7 +30,25 @@ int main(int argc, char** argv) {
     ROS_WARN("minor: unknown parameter %s/%s is ignored%s%s", pnh.getNamespace().c_str(),
              name.c_str(), hint.empty() ? "" : ": ", hint.c_str());
   }
-  minor::SlamNode node(nh, pnh, params);
+  // A state to resume is read and checked before anything starts: a file that
+  // cannot be continued stops the node rather than being mapped over.
+  std::unique_ptr<minor::ResumeSource> resume;
+  if (!params.state_file.empty()) {
+    const std::string path = minor::expandHome(params.state_file);
+    std::string error;
+    if (access(path.c_str(), F_OK) != 0) {
+      ROS_WARN("minor: state_file %s does not exist yet: a new map (~save_state writes it)",
+               path.c_str());
+    } else {
+      resume = std::make_unique<minor::ResumeSource>();
+      if (!minor::loadResumeSource(path, params.slam, resume.get(), &error)) {
+        ROS_FATAL("minor: cannot resume: %s", error.c_str());
+        ROS_FATAL("minor: not starting (clear state_file to start a new map)");
+        return 1;
+      }
+    }
+  }
+  minor::SlamNode node(nh, pnh, params, resume.get());
   ros::spin();
   return 0;
 }

@@ -219,7 +219,8 @@ int main(int argc, char** argv) {
               << minor::describeResume(resume, processor->mapper().resumeReport()) << "\n";
   if (!args.save_state.empty()) {
     std::string message;
-    const bool saved = mapper && minor::saveMapperState(mapper, args.save_state, &message);
+    const bool saved =
+        mapper && minor::writeState(mapper->captureState(), args.save_state, &message);
     std::cerr << "slam_offline: " << message << "\n";
     if (!saved)
       return 4;

@@ -29,7 +29,7 @@ std::string valueText(const T& v) {
   if constexpr (std::is_same_v<T, bool>)
     return v ? "true" : "false";
   else if constexpr (std::is_same_v<T, std::string>)
-    return v;
+    return v.empty() ? "\"\"" : v;  // an empty YAML value would read as null
   else if constexpr (std::is_integral_v<T>)
     return std::to_string(v);
   else
@@ -65,7 +65,7 @@ std::vector<std::string> loadParams(const ParamSource& source, NodeParams* p) {
           return;
         }
         if constexpr (std::is_same_v<T, std::string>) {
-          if (value.empty()) {
+          if (value.empty() && !limits.empty_ok) {
             errors.push_back(std::string(name) + ": must not be empty");
             return;
           }
@@ -120,7 +120,7 @@ std::string formatParamsMarkdown(NodeParams params) {
     using T = std::decay_t<decltype(field)>;
     std::string range = "-";
     if constexpr (std::is_same_v<T, std::string>)
-      range = "not empty";
+      range = limits.empty_ok ? "a path or empty" : "not empty";
     else if constexpr (!std::is_same_v<T, bool>)
       range = limits.text();
     out << "| `~" << name << "` | " << typeName<T>() << " | `" << valueText(field) << "` | "

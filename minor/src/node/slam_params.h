@@ -31,15 +31,17 @@ struct NodeParams {
   int occupied_peak_radius = 2;
   std::string map_file = "~/minor_map";
   bool save_map_on_exit = false;
+  std::string state_file;  // empty: a new map
 
   NodeParams();
 };
 
 /// The values a number may take: [min, max], an open end excluding its bound.
-/// Strings must not be empty; bools take either value.
+/// Strings must not be empty (unless empty_ok); bools take either value.
 struct Limits {
   double min = 0.0, max = 0.0;
   bool min_open = false, max_open = false;
+  bool empty_ok = false;  // a string that may be empty (an optional file)
 
   bool admits(double v) const {
     return std::isfinite(v) && (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
@@ -54,7 +56,8 @@ inline Limits closed(double lo, double hi) {
 inline Limits positive(double hi) {
   return {0.0, hi, true, false};
 }
-inline const Limits kAny{};  // strings and bools
+inline const Limits kAny{};                                   // strings and bools
+inline const Limits kOptional{0.0, 0.0, false, false, true};  // a string that may be empty
 
 /// Calls f(name, field, unit, limits, meaning) for every parameter, in table order.
 template <typename F>
@@ -190,6 +193,10 @@ void visitParams(NodeParams& p, F&& f) {
     "base path that ~save_map writes (.pgm, .yaml, .png, .minorgrid, _trajectory.csv; ~ is home)");
   f("save_map_on_exit", p.save_map_on_exit, "", kAny,
     "save the map and the trajectory to map_file on shutdown");
+  f("state_file", p.state_file, "", kOptional,
+    "saved state to resume at start (~save_state or slam_offline --save-state; Cartographer's "
+    "load_state_filename); ~save_state writes it too; empty: a new map, ~save_state writes "
+    "map_file.state");
 }
 
 /// Reads every parameter (missing ones keep their defaults), checks each against

@@ -72,8 +72,7 @@ bool resumeMapper(const ResumeSource& source, const std::optional<Pose2D>& initi
   return true;
 }
 
-bool saveMapperState(Mapper* mapper, const std::string& path, std::string* message) {
-  const SlamState state = mapper->captureState();
+bool writeState(const SlamState& state, const std::string& path, std::string* message) {
   std::string error;
   if (!saveStateFile(state, path, &error)) {
     *message = error;

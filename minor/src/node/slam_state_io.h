@@ -31,9 +31,9 @@ bool loadResumeSource(const std::string& path, const SlamOptions& options, Resum
 bool resumeMapper(const ResumeSource& source, const std::optional<Pose2D>& initial_pose,
                   Mapper* mapper, std::string* error);
 
-/// Captures the mapper's state (finishing it first) and writes it atomically;
-/// `message` says what was written, or why not.
-bool saveMapperState(Mapper* mapper, const std::string& path, std::string* message);
+/// Writes a captured state (Mapper::captureState) atomically; `message` says
+/// what was written, or why not.
+bool writeState(const SlamState& state, const std::string& path, std::string* message);
 
 /// One line on a resume: how many nodes it went on from, and how its first scan
 /// placed the robot.
