@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 namespace minor {
 
@@ -73,6 +74,11 @@ bool resumeMapper(const ResumeSource& source, const std::optional<Pose2D>& initi
 }
 
 bool writeState(const SlamState& state, const std::string& path, std::string* message) {
+  // As the map saver does: the folder is made when missing.
+  std::error_code ec;
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty())
+    std::filesystem::create_directories(parent, ec);
   std::string error;
   if (!saveStateFile(state, path, &error)) {
     *message = error;

@@ -31,8 +31,8 @@ bool loadResumeSource(const std::string& path, const SlamOptions& options, Resum
 bool resumeMapper(const ResumeSource& source, const std::optional<Pose2D>& initial_pose,
                   Mapper* mapper, std::string* error);
 
-/// Writes a captured state (Mapper::captureState) atomically; `message` says
-/// what was written, or why not.
+/// Writes a captured state (Mapper::captureState) atomically, making its
+/// folder if missing; `message` says what was written, or why not.
 bool writeState(const SlamState& state, const std::string& path, std::string* message);
 
 /// One line on a resume: how many nodes it went on from, and how its first scan
