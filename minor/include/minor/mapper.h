@@ -68,6 +68,9 @@ class Mapper {
   ///   the run stopped), odometry is re-anchored there (as over a jump), the scan
   ///   is matched against the loaded grid from there, and the particles start
   ///   around the match; that scan is then the first update of the new part.
+  ///   When its stamp is not after the saved run's last one (a clock that
+  ///   started over), the saved stamps move back to end kResumeMaxGap before it,
+  ///   so that the history and the trajectory stay in time order.
   /// False, with the reason and nothing changed, when the state cannot be
   /// continued with these options (another resolution); `differences` lists the
   /// other options that differ from the saved ones.
@@ -82,6 +85,9 @@ class Mapper {
     Pose2D start;               // where the robot was taken to stand
     Pose2D localized;           // where the first scan's match put it
     std::optional<double> fit;  // that match's normalised fit (0 best), if it ran
+    /// s the saved run's stamps were moved by, when the new clock started
+    /// before the saved run's last scan (0 otherwise).
+    double stamp_shift = 0.0;
   };
   const ResumeReport& resumeReport() const { return resume_; }
 

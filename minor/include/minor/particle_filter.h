@@ -106,6 +106,10 @@ class ParticleFilter {
   void relocate(const Pose2D& pose, const std::optional<Pose2D>& odom, double stamp,
                 double spread_xy, double spread_theta);
 
+  /// Moves every stamp of the particles' histories by `dt` (s): a resumed run
+  /// whose clock started over keeps its history in time order.
+  void shiftStamps(double dt);
+
   const SlamOptions& options() const { return options_; }
   bool initialized() const { return initialized_; }
   size_t scanCount() const { return scan_count_; }

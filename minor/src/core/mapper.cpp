@@ -203,6 +203,15 @@ Mapper::Outcome Mapper::resumeAt(ScanInput scan, const std::optional<Pose2D>& ra
     if (odom_fixed_)
       scan.odom = odom_fix_.compose(*raw_odom);
   }
+  if (scan.stamp <= last_stamp_) {
+    const double dt = scan.stamp - kResumeMaxGap - last_stamp_;
+    for (ScanStamp& r : records_)
+      r.stamp += dt;
+    for (TrackedMotion& t : tracked_)
+      t.stamp += dt;
+    filter_.shiftStamps(dt);
+    resume_.stamp_shift = dt;
+  }
   last_stamp_ = scan.stamp;
   Pose2D pose = resume_.start;
   if (!scan.points.match.empty()) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "minor/map_update.h"
 #include "minor/motion_model.h"
@@ -286,6 +287,31 @@ void ParticleFilter::relocate(const Pose2D& pose, const std::optional<Pose2D>& o
   last_interval_ = 0.0;
   best_ = 0;
   neff_ = static_cast<double>(particles_.size());
+}
+
+void ParticleFilter::shiftStamps(double dt) {
+  // Histories share their past: each node is rebuilt once, whoever holds it.
+  std::map<const TrajectoryNode*, std::shared_ptr<const TrajectoryNode>> moved;
+  for (auto& p : particles_) {
+    std::vector<const TrajectoryNode*> chain;
+    for (const TrajectoryNode* n = p.history.get(); n && !moved.count(n); n = n->parent.get())
+      chain.push_back(n);
+    // Oldest first, each onto its parent's moved copy.
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      const TrajectoryNode* n = *it;
+      std::shared_ptr<const TrajectoryNode> parent =
+          n->parent ? moved.at(n->parent.get()) : nullptr;
+      moved[n] = std::make_shared<const TrajectoryNode>(
+          TrajectoryNode{n->stamp + dt, n->pose, std::move(parent), n->scan});
+    }
+  }
+  for (auto& p : particles_) {
+    std::shared_ptr<const TrajectoryNode> head = p.history ? moved.at(p.history.get()) : nullptr;
+    releaseHistory(&p.history);
+    p.history = std::move(head);
+  }
+  moved.clear();
+  last_stamp_ += dt;
 }
 
 void ParticleFilter::resample(std::vector<double>* weights, uint64_t scan_seed) {

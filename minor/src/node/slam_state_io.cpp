@@ -100,6 +100,9 @@ std::string describeResume(const ResumeSource& source, const Mapper::ResumeRepor
   s += "; first scan matched from " + poseText(r.start) + " to " + poseText(r.localized);
   if (r.fit)
     s += ", fit " + fixed(*r.fit, 3);
+  if (r.stamp_shift != 0.0)
+    s += "; the clock started before the saved run's end: its stamps moved by " +
+         fixed(r.stamp_shift, 3) + " s";
   return s;
 }
 

@@ -168,3 +168,52 @@ TEST(MapperResume, ARestartedRobotIsFoundAroundTheGivenPose) {
   EXPECT_LT(sum / (steps.size() - half), 0.05);
   EXPECT_GT(second.filter().scanCount(), state.nodes.size() + 50);
 }
+
+// A clock that started over (a simulator restarted at zero): the saved part's
+// stamps move back before the new ones, so that the trajectory stays in time
+// order and each part keeps its poses.
+TEST(MapperResume, AClockThatStartedOverKeepsTheTrajectoryInOrder) {
+  const SlamOptions o = roomLapsOptions();
+  std::vector<RoomStep> steps = roomLaps(1, o.scan);
+  const size_t half = steps.size() / 2;
+  Mapper first(o);
+  for (size_t i = 0; i < half; ++i)
+    first.addScan(steps[i].input);
+  const SlamState state = roundTrip(first.captureState());
+  const std::vector<StampedPose> saved = first.trajectory();
+
+  Mapper second(o);
+  std::string error;
+  ASSERT_TRUE(second.restore(state, std::nullopt, nullptr, &error)) << error;
+  const double t0 = steps[half].input.stamp;
+  for (size_t i = half; i < steps.size(); ++i) {
+    ScanInput in = steps[i].input;
+    in.stamp -= t0 - 1.0;  // the new clock starts at 1 s
+    second.addScan(std::move(in));
+  }
+  const double shift = second.resumeReport().stamp_shift;
+  EXPECT_LT(shift, 0.0);
+  const std::vector<StampedPose> traj = second.trajectory();
+  ASSERT_EQ(traj.size(), steps.size());
+  for (size_t i = 1; i < traj.size(); ++i)
+    ASSERT_LT(traj[i - 1].stamp, traj[i].stamp) << i;
+  EXPECT_NEAR(traj[half - 1].stamp, 1.0 - Mapper::kResumeMaxGap, 1e-9);
+  // The saved part as it was up to its last update (the scans after it are bent
+  // to meet the next update, as in any run).
+  size_t last_update = 0;
+  for (size_t i = 0; i < state.scans.size(); ++i)
+    if (state.scans[i].updated)
+      last_update = i;
+  for (size_t i = 0; i < half; ++i) {
+    EXPECT_NEAR(traj[i].stamp, saved[i].stamp + shift, 1e-9);
+    if (i <= last_update)
+      EXPECT_EQ(traj[i].pose.x, saved[i].pose.x) << i;
+  }
+  const Pose2D origin = steps.front().truth;
+  double sum = 0.0;
+  for (size_t i = half; i < steps.size(); ++i) {
+    const Pose2D t = origin.between(steps[i].truth);
+    sum += std::hypot(traj[i].pose.x - t.x, traj[i].pose.y - t.y);
+  }
+  EXPECT_LT(sum / (steps.size() - half), 0.05);
+}
