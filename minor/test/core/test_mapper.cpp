@@ -206,8 +206,9 @@ TEST(MapperResume, AClockThatStartedOverKeepsTheTrajectoryInOrder) {
       last_update = i;
   for (size_t i = 0; i < half; ++i) {
     EXPECT_NEAR(traj[i].stamp, saved[i].stamp + shift, 1e-9);
-    if (i <= last_update)
+    if (i <= last_update) {
       EXPECT_EQ(traj[i].pose.x, saved[i].pose.x) << i;
+    }
   }
   const Pose2D origin = steps.front().truth;
   double sum = 0.0;
