@@ -77,7 +77,8 @@ void forEachOption(Options& o, Visit&& v) {
   v("motion.trans_from_rot", o.motion.trans_from_rot);
 }
 
-/// Every field as (name, value as text): exact (doubles in 17 digits).
+/// Every field as (name, value as text): exact (doubles in the fewest digits
+/// that read back as the same number).
 std::vector<std::pair<std::string, std::string>> optionTexts(const SlamOptions& o);
 
 /// Sets the fields named in `texts`; names it does not know, and values it

@@ -9,9 +9,14 @@ namespace minor {
 
 namespace {
 
+// The shortest text that reads back as exactly `v` (0.05, not 0.050000000000000003).
 std::string toText(double v) {
   char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v)
+      break;
+  }
   return buf;
 }
 std::string toText(int v) {

@@ -73,8 +73,9 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
     if (resumeMapper(*resume, std::nullopt, &processor_.mapper(), &error)) {
       for (const std::string& note : resume->notes)
         ROS_WARN("minor: %s", note.c_str());
+      resumed_from_ = describeSource(*resume);
       ROS_INFO("minor: %s; the robot is taken to stand where that run stopped",
-               describeResume(*resume, processor_.mapper().resumeReport()).c_str());
+               resumed_from_.c_str());
       {
         std::lock_guard<std::mutex> pose(pose_mutex_);
         map_to_odom_ = processor_.mapToOdom();
@@ -123,6 +124,14 @@ void SlamNode::handleScan(const sensor_msgs::LaserScan& scan) {
   const ros::WallTime start = ros::WallTime::now();
   std::lock_guard<std::mutex> lock(state_mutex_);
   const Outcome outcome = processor_.process(scan, tf_buffer_);
+  if (!resumed_from_.empty() && !processor_.mapper().resumeReport().pending) {
+    // Once: where the first scan after the resume put the robot (unless time
+    // went back and the map was reset meanwhile).
+    if (processor_.mapper().resumeReport().resumed)
+      ROS_INFO("minor: %s",
+               describeResume(resumed_from_, processor_.mapper().resumeReport()).c_str());
+    resumed_from_.clear();
+  }
   switch (outcome) {
     case Outcome::kProcessed:
     case Outcome::kTimeJump: {

@@ -71,6 +71,7 @@ class SlamNode : private MapSource {
   LatencyWindow proc_times_{1000};                    // GUARDED_BY(state_mutex_)
   double proc_time_sum_ = 0.0, proc_time_max_ = 0.0;  // GUARDED_BY(state_mutex_)
   size_t proc_count_ = 0;                             // GUARDED_BY(state_mutex_)
+  std::string resumed_from_;  // until the first scan after a resume; GUARDED_BY(state_mutex_)
 
   // What the tf timer publishes: copied after each scan, so that publishing
   // map->odom never waits for a scan being processed.

@@ -216,7 +216,9 @@ int main(int argc, char** argv) {
   std::cout << summary;
   if (!args.load_state.empty())
     std::cerr << "slam_offline: "
-              << minor::describeResume(resume, processor->mapper().resumeReport()) << "\n";
+              << minor::describeResume(minor::describeSource(resume),
+                                       processor->mapper().resumeReport())
+              << "\n";
   if (!args.save_state.empty()) {
     std::string message;
     const bool saved =

@@ -90,9 +90,13 @@ bool writeState(const SlamState& state, const std::string& path, std::string* me
   return true;
 }
 
-std::string describeResume(const ResumeSource& source, const Mapper::ResumeReport& r) {
-  std::string s = "resumed from " + source.path + " (" + std::to_string(source.state.nodes.size()) +
-                  " nodes, " + std::to_string(source.state.closures.size()) + " loop closures)";
+std::string describeSource(const ResumeSource& source) {
+  return "resumed from " + source.path + " (" + std::to_string(source.state.nodes.size()) +
+         " nodes, " + std::to_string(source.state.closures.size()) + " loop closures)";
+}
+
+std::string describeResume(const std::string& source, const Mapper::ResumeReport& r) {
+  std::string s = source;
   if (r.pending)
     return s + "; no scan since";
   if (r.continued)

@@ -35,8 +35,10 @@ bool resumeMapper(const ResumeSource& source, const std::optional<Pose2D>& initi
 /// folder if missing; `message` says what was written, or why not.
 bool writeState(const SlamState& state, const std::string& path, std::string* message);
 
-/// One line on a resume: how many nodes it went on from, and how its first scan
+/// "resumed from FILE (N nodes, M loop closures)".
+std::string describeSource(const ResumeSource& source);
+/// One line on a resume: its source (describeSource) and how its first scan
 /// placed the robot.
-std::string describeResume(const ResumeSource& source, const Mapper::ResumeReport& report);
+std::string describeResume(const std::string& source, const Mapper::ResumeReport& report);
 
 }  // namespace minor

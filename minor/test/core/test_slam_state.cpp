@@ -263,7 +263,7 @@ TEST(SlamState, ResumingWithOtherOptionsIsRefusedOrListed) {
   EXPECT_TRUE(checkResumeOptions(saved, now, &differences, &error));
   ASSERT_EQ(differences.size(), 2U);
   EXPECT_EQ(differences[0], "particles: saved 4, now 10");
-  EXPECT_EQ(differences[1].rfind("loop.min_score: saved 0.55", 0), 0U) << differences[1];
+  EXPECT_EQ(differences[1], "loop.min_score: saved 0.55, now 0.7");
 
   now.resolution = 0.05;
   EXPECT_FALSE(checkResumeOptions(saved, now, &differences, &error));
