@@ -1,4 +1,4 @@
-// Resuming a saved run: the restored mapper is the saved one, a run mapped in
+// Mapper::restore, resuming a saved run: the restored mapper is the saved one, a run mapped in
 // two halves with a save and a load between them ends where one uninterrupted
 // run does, new scans close loops onto the old graph, and a robot restarted at
 // a given pose is found in the loaded map.
