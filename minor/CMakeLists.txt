@@ -60,6 +60,9 @@ add_library(${PROJECT_NAME}_core
   src/core/resampler.cpp
   src/core/scan_matcher.cpp
   src/core/sensor_model.cpp
+  src/core/slam_option_fields.cpp
+  src/core/slam_state.cpp
+  src/core/state_file.cpp
   src/core/submap_builder.cpp
   src/core/submap_cache.cpp
   src/core/thread_pool.cpp
@@ -90,6 +93,7 @@ add_library(${PROJECT_NAME}_ros
   src/node/scan_receiver.cpp
   src/node/slam_node.cpp
   src/node/slam_params.cpp
+  src/node/slam_state_io.cpp
   src/node/tf_wait_queue.cpp
 )
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES}
@@ -116,6 +120,7 @@ catkin_install_python(PROGRAMS
   scripts/autodrive
   scripts/benchmark_live
   scripts/benchmark_radish
+  scripts/benchmark_state
   scripts/demo_recorder
   scripts/benchmark_sim
   scripts/benchmark_worlds

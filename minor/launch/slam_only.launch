@@ -13,6 +13,7 @@
   <arg name="seed" default="unset" doc="random seed; unset: the params file's"/>
   <arg name="map_file" default="unset" doc="base path written by ~save_map; unset: the params file's (~/minor_map)"/>
   <arg name="save_map_on_exit" default="unset" doc="true/false: save map and trajectory on shutdown; unset: the params file's"/>
+  <arg name="state" default="unset" doc="saved state to resume mapping from (sets state_file); unset: the params file's (a new map)"/>
   <arg name="use_sim_time" default="unset" doc="true/false: set /use_sim_time (true for a bag played with --clock); unset: leave it"/>
 
   <param if="$(eval arg('use_sim_time') not in ('', 'unset'))" name="/use_sim_time" value="$(arg use_sim_time)"/>
@@ -27,6 +28,7 @@
     <param if="$(eval arg('seed') not in ('', 'unset'))" name="seed" value="$(arg seed)"/>
     <param if="$(eval arg('map_file') not in ('', 'unset'))" name="map_file" value="$(arg map_file)"/>
     <param if="$(eval arg('save_map_on_exit') not in ('', 'unset'))" name="save_map_on_exit" value="$(arg save_map_on_exit)"/>
+    <param if="$(eval arg('state') not in ('', 'unset'))" name="state_file" value="$(arg state)"/>
     <remap from="scan" to="$(arg scan_topic)"/>
   </node>
 

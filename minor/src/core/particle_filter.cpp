@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "minor/map_update.h"
 #include "minor/motion_model.h"
@@ -233,6 +234,84 @@ void ParticleFilter::adoptCorrected(const std::vector<Pose2D>& poses, const Occu
   particles_.assign(particles_.size(), corrected);
   best_ = 0;
   neff_ = static_cast<double>(particles_.size());
+}
+
+ParticleFilter::Continuation ParticleFilter::continuation() const {
+  Continuation c;
+  c.last_motion = particles_[best_].last_motion;
+  c.odom = last_odom_;
+  c.stamp = last_stamp_;
+  c.interval = last_interval_;
+  return c;
+}
+
+void ParticleFilter::restore(const std::vector<StampedPose>& poses,
+                             const std::vector<std::shared_ptr<const CompactScan>>& scans,
+                             const OccupancyGrid& map, const Continuation& c) {
+  if (poses.empty() || poses.size() != scans.size())
+    return;
+  std::shared_ptr<const TrajectoryNode> history;
+  for (size_t i = 0; i < poses.size(); ++i)
+    history = std::make_shared<const TrajectoryNode>(
+        TrajectoryNode{poses[i].stamp, poses[i].pose, history, scans[i]});
+  Particle p;
+  p.pose = poses.back().pose;
+  p.last_motion = c.last_motion;
+  p.map = map;
+  p.history = std::move(history);
+  for (auto& q : particles_)
+    releaseHistory(&q.history);
+  particles_.assign(particles_.size(), p);
+  last_odom_ = c.odom;
+  last_stamp_ = c.stamp;
+  last_interval_ = c.interval;
+  initialized_ = true;
+  scan_count_ = poses.size();
+  best_ = 0;
+  neff_ = static_cast<double>(particles_.size());
+}
+
+void ParticleFilter::relocate(const Pose2D& pose, const std::optional<Pose2D>& odom, double stamp,
+                              double spread_xy, double spread_theta) {
+  Rng rng(mixSeed(options_.seed ^ 0x52454C4F43415445ULL));
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    Particle& p = particles_[i];
+    p.pose = i == 0 ? pose
+                    : pose.compose(Pose2D(rng.normal(spread_xy), rng.normal(spread_xy),
+                                          rng.normal(spread_theta)));
+    p.last_motion = Pose2D();
+    p.log_weight = 0.0;
+  }
+  last_odom_ = odom;
+  last_stamp_ = stamp;
+  last_interval_ = 0.0;
+  best_ = 0;
+  neff_ = static_cast<double>(particles_.size());
+}
+
+void ParticleFilter::shiftStamps(double dt) {
+  // Histories share their past: each node is rebuilt once, whoever holds it.
+  std::map<const TrajectoryNode*, std::shared_ptr<const TrajectoryNode>> moved;
+  for (auto& p : particles_) {
+    std::vector<const TrajectoryNode*> chain;
+    for (const TrajectoryNode* n = p.history.get(); n && !moved.count(n); n = n->parent.get())
+      chain.push_back(n);
+    // Oldest first, each onto its parent's moved copy.
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      const TrajectoryNode* n = *it;
+      std::shared_ptr<const TrajectoryNode> parent =
+          n->parent ? moved.at(n->parent.get()) : nullptr;
+      moved[n] = std::make_shared<const TrajectoryNode>(
+          TrajectoryNode{n->stamp + dt, n->pose, std::move(parent), n->scan});
+    }
+  }
+  for (auto& p : particles_) {
+    std::shared_ptr<const TrajectoryNode> head = p.history ? moved.at(p.history.get()) : nullptr;
+    releaseHistory(&p.history);
+    p.history = std::move(head);
+  }
+  moved.clear();
+  last_stamp_ += dt;
 }
 
 void ParticleFilter::resample(std::vector<double>* weights, uint64_t scan_seed) {
