@@ -92,6 +92,7 @@ add_library(${PROJECT_NAME}_ros
   src/node/scan_processor.cpp
   src/node/scan_receiver.cpp
   src/node/slam_node.cpp
+  src/node/slam_node_options.cpp
   src/node/slam_params.cpp
   src/node/slam_state_io.cpp
   src/node/tf_wait_queue.cpp

@@ -2,8 +2,8 @@
 
 #include <geometry_msgs/TransformStamped.h>
 
-#include "map_files.h"
 #include "msg_conversion.h"
+#include "slam_node_options.h"
 
 namespace minor {
 
@@ -14,29 +14,6 @@ namespace {
 constexpr double kStartupGrace = 3.0;  // s (wall)
 // The ROS clock going back by more than this is a new run (a bag played again).
 constexpr double kClockJumpBack = 1.0;  // s
-
-ScanReceiver::Options receiverOptions(const NodeParams& p) {
-  ScanReceiver::Options o;
-  o.base_frame = p.base_frame;
-  o.odom_frame = p.odom_frame;
-  o.use_odom = p.slam.use_odom;
-  o.odom_wait = p.odom_wait;
-  o.queue_size = static_cast<size_t>(p.scan_queue_size);
-  o.wait.max_age = p.tf_wait_max_age;
-  o.wait.tolerance = p.tf_wait_tolerance;
-  return o;
-}
-
-MapPublisher::Options publisherOptions(const NodeParams& p) {
-  MapPublisher::Options o;
-  o.map_frame = p.map_frame;
-  o.map_file = p.map_file;
-  o.resolution = p.slam.resolution;
-  o.render = renderOptions(p);
-  o.update_interval = p.map_update_interval;
-  o.loop_graph = p.slam.loop.enabled;
-  return o;
-}
 
 }  // namespace
 
@@ -63,22 +40,20 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
   map_publisher_ = std::make_unique<MapPublisher>(nh_, pnh_, publisherOptions(params_),
                                                   static_cast<MapSource&>(*this));
   if (resume) {
-    std::string error;
     std::lock_guard<std::mutex> lock(state_mutex_);
+    std::string error;
     // Checked when it was read: only options changed since could refuse it.
-    if (resumeMapper(*resume, std::nullopt, &processor_.mapper(), &error)) {
+    if (!resumeMapper(*resume, std::nullopt, &processor_.mapper(), &error)) {
+      ROS_ERROR("minor: %s; mapping a new map", error.c_str());
+    } else {
       for (const std::string& note : resume->notes)
         ROS_WARN("minor: %s", note.c_str());
       resumed_from_ = describeSource(*resume);
       ROS_INFO("minor: %s; the robot is taken to stand where that run stopped",
                resumed_from_.c_str());
-      {
-        std::lock_guard<std::mutex> pose(pose_mutex_);
-        map_to_odom_ = processor_.mapToOdom();
-      }
+      std::lock_guard<std::mutex> pose(pose_mutex_);
+      map_to_odom_ = processor_.mapToOdom();
       map_publisher_->markChanged();
-    } else {
-      ROS_ERROR("minor: %s; mapping a new map", error.c_str());
     }
   }
   receiver_ = std::make_unique<ScanReceiver>(nh_, tf_buffer_, receiverOptions(params_),
@@ -120,14 +95,8 @@ void SlamNode::handleScan(const sensor_msgs::LaserScan& scan) {
   const ros::WallTime start = ros::WallTime::now();
   std::lock_guard<std::mutex> lock(state_mutex_);
   const Outcome outcome = processor_.process(scan, tf_buffer_);
-  if (!resumed_from_.empty() && !processor_.mapper().resumeReport().pending) {
-    // Once: where the first scan after the resume put the robot (unless time
-    // went back and the map was reset meanwhile).
-    if (processor_.mapper().resumeReport().resumed)
-      ROS_INFO("minor: %s",
-               describeResume(resumed_from_, processor_.mapper().resumeReport()).c_str());
-    resumed_from_.clear();
-  }
+  if (const std::optional<std::string> line = resumeLine(processor_.mapper(), &resumed_from_))
+    ROS_INFO("minor: %s", line->c_str());
   switch (outcome) {
     case Outcome::kProcessed:
     case Outcome::kTimeJump: {
@@ -214,8 +183,7 @@ std::vector<StampedPose> SlamNode::trajectoryToSave() {
 // --- main thread ---
 
 bool SlamNode::saveStateService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-  const std::string path =
-      expandHome(params_.state_file.empty() ? params_.map_file + ".state" : params_.state_file);
+  const std::string path = stateFilePath(params_);
   SlamState state;
   {
     // Captured under the lock (a last search and optimisation, as ~save_map

@@ -110,4 +110,14 @@ std::string describeResume(const std::string& source, const Mapper::ResumeReport
   return s;
 }
 
+std::optional<std::string> resumeLine(const Mapper& mapper, std::string* source) {
+  if (source->empty() || mapper.resumeReport().pending)
+    return std::nullopt;
+  std::optional<std::string> line;
+  if (mapper.resumeReport().resumed)
+    line = describeResume(*source, mapper.resumeReport());
+  source->clear();
+  return line;
+}
+
 }  // namespace minor

@@ -40,5 +40,9 @@ std::string describeSource(const ResumeSource& source);
 /// One line on a resume: its source (describeSource) and how its first scan
 /// placed the robot.
 std::string describeResume(const std::string& source, const Mapper::ResumeReport& report);
+/// After a resume from `*source` (describeSource), the describeResume line once
+/// the first scan has placed the robot, then `*source` is cleared; nothing
+/// before that, after it, or when time went back and the map was reset meanwhile.
+std::optional<std::string> resumeLine(const Mapper& mapper, std::string* source);
 
 }  // namespace minor
