@@ -45,6 +45,10 @@ add_library(${PROJECT_NAME}_core
   src/core/atomic_file.cpp
   src/core/branch_and_bound.cpp
   src/core/dense_trajectory.cpp
+  src/core/fixed_map.cpp
+  src/core/global_localizer.cpp
+  src/core/localization_quality.cpp
+  src/core/localizer.cpp
   src/core/laser_scan.cpp
   src/core/loop_back_end.cpp
   src/core/loop_closer.cpp
@@ -77,6 +81,7 @@ target_link_libraries(benchmark_building ${PROJECT_NAME}_core)
 # --- the ROS shell: message conversion, parameters, the node, the offline runner ---
 add_library(${PROJECT_NAME}_ros
   src/node/gmapping_names.cpp
+  src/node/localization_runner.cpp
   src/node/map_files.cpp
   src/node/msg_conversion.cpp
   src/node/offline_runner.cpp

@@ -4,12 +4,14 @@
 //
 //   slam_offline --bag FILE [--bag FILE ...] --out DIR [--params FILE.yaml]
 //                [--scan-topic /scan] [--progress | --quiet] [_name:=value ...]
+//   slam_offline --bag FILE --out DIR --localize MAP.yaml [--initial-pose X,Y,YAW] ...
 //   slam_offline --print-params | --print-params-markdown | --print-gmapping-markdown
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "gmapping_names.h"
+#include "localization_runner.h"
 #include "offline_runner.h"
 #include "param_source.h"
 #include "slam_params.h"
@@ -22,13 +24,17 @@ void usage() {
          "                    [--scan-topic /scan] [--progress | --quiet] [_name:=value ...]\n"
          "  --progress  a progress line every 10 s (on a terminal: rewritten every 2 s)\n"
          "  --quiet     no progress line\n"
+         "  --localize MAP.yaml       localize in a saved map instead of mapping (writes\n"
+         "                            trajectory.csv and summary.yaml)\n"
+         "  --initial-pose X,Y,YAW    with --localize: the start pose (m, m, rad); without it\n"
+         "                            the robot is found by a global search\n"
          "       slam_offline --print-params | --print-params-markdown | "
          "--print-gmapping-markdown\n";
 }
 
 struct Arguments {
   std::vector<std::string> bags;
-  std::string out_dir, params_file, scan_topic = "/scan";
+  std::string out_dir, params_file, scan_topic = "/scan", localize_map, initial_pose;
   std::vector<std::pair<std::string, std::string>> overrides;
   bool print_params = false, print_markdown = false, print_gmapping = false, help = false;
   minor::OfflineRunner::Progress progress = minor::OfflineRunner::Progress::kAuto;
@@ -59,6 +65,12 @@ bool parseArguments(int argc, char** argv, Arguments* args) {
         return false;
     } else if (a == "--scan-topic") {
       if (!next("a topic", &args->scan_topic))
+        return false;
+    } else if (a == "--localize") {
+      if (!next("a map YAML file", &args->localize_map))
+        return false;
+    } else if (a == "--initial-pose") {
+      if (!next("X,Y,YAW", &args->initial_pose))
         return false;
     } else if (a == "--progress") {
       args->progress = minor::OfflineRunner::Progress::kLines;
@@ -132,6 +144,14 @@ int main(int argc, char** argv) {
   }
   if (args.bags.empty() || args.out_dir.empty()) {
     usage();
+    return 2;
+  }
+
+  if (!args.localize_map.empty())
+    return minor::runOfflineLocalization(params, args.localize_map, args.initial_pose, args.bags,
+                                         args.scan_topic, args.out_dir);
+  if (!args.initial_pose.empty()) {
+    std::cerr << "slam_offline: --initial-pose needs --localize\n";
     return 2;
   }
 

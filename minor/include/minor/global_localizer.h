@@ -1,0 +1,96 @@
+// Global localization without an initial pose: a branch-and-bound search of the
+// whole map (every cell, the heading in steps) for a few recent scans joined by
+// odometry, then a check that the answer is good and that no other place is
+// nearly as good. Two alike rooms give "ambiguous", never a guess.
+#pragma once
+
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include "minor/branch_and_bound.h"
+#include "minor/occupancy_grid.h"
+#include "minor/pose2d.h"
+
+namespace minor {
+
+struct GlobalLocalizerOptions {
+  /// The whole-map search runs on a copy of the map this coarse (the darkest
+  /// cell of each block), then is refined on the map itself.
+  double search_resolution = 0.1;  // m
+  /// Hits used: within this range of the robot, one per `point_spacing`, at most `max_points`.
+  double max_range = 20.0;      // m
+  double point_spacing = 0.15;  // m
+  int max_points = 300;
+  /// Scans joined by odometry into one search: the last `window_scans` taken at
+  /// least `window_spacing` of travel (m, or the same in rad of turn) apart.
+  int window_scans = 6;
+  double window_spacing = 0.25;  // m
+  /// A pose is taken only if its points score at least this (0..1: the mean
+  /// darkness of the cells under them) ...
+  double min_score = 0.5;
+  /// ... and no pose farther than `distinct_xy` / `distinct_theta` from it
+  /// scores `ambiguity` times as much.
+  double ambiguity = 0.9;
+  double distinct_xy = 0.6;      // m
+  double distinct_theta = 0.35;  // rad
+};
+
+struct GlobalResult {
+  enum class Status {
+    kFound,      // verified: good enough and unique
+    kAmbiguous,  // another place fits nearly as well: `second` says where
+    kNoMatch,    // nothing scored min_score
+    kNoData,     // no scan with points yet
+  };
+  Status status = Status::kNoData;
+  Pose2D pose;  // of the newest scan's base, in the map frame
+  double score = 0.0;
+  Pose2D second;  // the best pose clearly apart from `pose` (kAmbiguous)
+  double second_score = 0.0;
+  int points = 0;      // points searched
+  int scans = 0;       // scans joined
+  long evaluated = 0;  // candidates scored, all levels and searches
+};
+
+const char* toString(GlobalResult::Status status);
+
+class GlobalLocalizer {
+ public:
+  GlobalLocalizer(const OccupancyGrid& map, const GlobalLocalizerOptions& options);
+  ~GlobalLocalizer();
+
+  /// Adds a scan (its hits in the base frame) seen at odometry pose `odom`. Kept
+  /// when it is far enough from the last kept one (or is the first).
+  void addScan(const std::vector<Point2D>& hits, const Pose2D& odom);
+  /// Forgets the scans (after a kidnap the old ones describe another place).
+  void clearScans();
+  int scanCount() const { return static_cast<int>(window_.size()); }
+  /// The odometry pose of the newest scan kept.
+  const Pose2D& newestOdom() const { return window_.back().odom; }
+
+  /// Searches the whole map for the newest scan's pose, with the window's
+  /// scans joined to it (in that scan's base frame, by odometry).
+  GlobalResult search() const;
+
+  /// The joined points of the window in the newest scan's base frame.
+  std::vector<Point2D> joinedPoints() const;
+
+ private:
+  struct WindowScan {
+    Pose2D odom;
+    std::vector<Point2D> hits;
+  };
+  const OccupancyGrid& map_;
+  GlobalLocalizerOptions options_;
+  std::unique_ptr<MatchGrid> coarse_, fine_;
+  OccupancyGrid coarse_grid_;
+  std::deque<WindowScan> window_;
+  double min_x_ = 0, min_y_ = 0, max_x_ = 0, max_y_ = 0;  // the map's bounds, m
+};
+
+/// A copy of `grid` at `factor` times its cell size, each cell the darkest of its
+/// block (observed where any cell of the block was).
+OccupancyGrid downsampleDarkest(const OccupancyGrid& grid, int factor);
+
+}  // namespace minor

@@ -1,0 +1,132 @@
+// Localization in a fixed map: the mapping filter's motion model and scan
+// matcher over particles that carry only a pose, a global search when no pose
+// is known or the robot is lost, and a map->odom that moves in small steps.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "minor/global_localizer.h"
+#include "minor/laser_scan.h"
+#include "minor/localization_quality.h"
+#include "minor/motion_model.h"
+#include "minor/occupancy_grid.h"
+#include "minor/pose2d.h"
+#include "minor/scan_matcher.h"
+#include "minor/slam_options.h"
+#include "minor/thread_pool.h"
+
+namespace minor {
+
+struct LocalizerOptions {
+  int particles = 8;
+  /// As in mapping (SlamOptions): the fit's temperatures and the prior's floor.
+  double weight_temperature = 7.0;
+  double match_temperature = 7.0;
+  double prior_min_xy = 0.1;     // m
+  double prior_min_theta = 0.1;  // rad
+  double resample_threshold = 0.5;
+  /// The filter is updated after this much travel; scans between are tracked
+  /// from the best particle.
+  double minimum_travel_distance = 0.2;  // m
+  double minimum_travel_heading = 0.2;   // rad
+  MotionNoise motion;
+  ScanMatcherOptions matcher;
+  ScanMatcherOptions tracker = trackerDefaults();
+  uint64_t seed = 0;
+  int threads = 0;
+  /// Particles are seeded this wide around a verified or given pose.
+  double seed_sigma_xy = 0.05;     // m
+  double seed_sigma_theta = 0.03;  // rad
+  /// While tracking, map->odom moves at most this much per scan.
+  double max_correction_xy = 0.02;      // m
+  double max_correction_theta = 0.005;  // rad
+  /// While searching (no pose, or lost), one global search per this much travel.
+  double search_travel = 0.3;  // m (the same in rad of turn)
+  GlobalLocalizerOptions global;
+  QualityOptions quality;
+};
+
+/// The motion model, matcher and temperatures of a mapping configuration.
+LocalizerOptions localizerOptions(const SlamOptions& slam);
+
+enum class LocalizerState {
+  kSearching,  // no pose yet: global searches until one is verified
+  kTracking,   // localized
+  kLost,       // the quality stayed bad: still tracked, not trusted, searched for
+};
+
+const char* toString(LocalizerState state);
+
+struct LocalizationUpdate {
+  LocalizerState state = LocalizerState::kSearching;
+  bool has_pose = false;  // tracking or lost
+  Pose2D pose;            // the base in the map frame, the filter's estimate
+  Pose2D map_to_odom;     // what to publish: moves in small steps while tracking
+  /// x, y, theta (row-major): the particles' spread plus the match's own
+  /// uncertainty (the inverse curvature of its cost).
+  std::array<double, 9> covariance{};
+  LocalizationQuality quality;
+  bool updated = false;      // the particles were updated at this scan
+  bool relocalized = false;  // the pose was (re)seeded at this scan: the one allowed jump
+  bool became_lost = false;
+  bool searched = false;  // a global search ran at this scan ...
+  GlobalResult search;    // ... with this result
+};
+
+class Localizer {
+ public:
+  /// `map` must outlive the localizer; it is never written.
+  Localizer(const OccupancyGrid& map, const LocalizerOptions& options);
+  ~Localizer();
+
+  /// The next scan seeds the particles around `pose` (the base in the map frame).
+  void setInitialPose(const Pose2D& pose, double sigma_xy = -1.0, double sigma_theta = -1.0);
+  /// Forgets the pose: global searches from the next scan on (amcl's global_localization).
+  void startGlobalLocalization();
+
+  /// One scan: its points in the base frame, its stamp (s), the odometry pose of
+  /// the base at the stamp.
+  LocalizationUpdate addScan(const ScanPoints& points, double stamp, const Pose2D& odom);
+
+  LocalizerState state() const { return state_; }
+  const LocalizerOptions& options() const { return options_; }
+  /// The particles' poses and normalised weights.
+  std::vector<Pose2D> particlePoses() const;
+  std::vector<double> weights() const;
+  size_t lostCount() const { return lost_count_; }
+  size_t relocalizations() const { return relocalizations_; }
+  size_t globalSearches() const { return searches_; }
+
+ private:
+  struct Particle {
+    Pose2D pose;
+    double log_weight = 0.0;
+  };
+  void seed(const Pose2D& pose, double sigma_xy, double sigma_theta, uint64_t salt);
+  Pose2D updateFilter(const ScanPoints& points, const Pose2D& delta, uint64_t salt);
+  Pose2D trackBest(const ScanPoints& points, const Pose2D& delta, double stamp) const;
+  MatchPrior motionPrior(const Pose2D& predicted, const Pose2D& delta) const;
+  std::array<double, 9> particleCovariance() const;
+  std::array<double, 9> poseCovariance(const ScanPoints& points, const Pose2D& pose) const;
+  bool searchDue(const Pose2D& odom) const;
+
+  const OccupancyGrid& map_;
+  LocalizerOptions options_;
+  std::unique_ptr<ThreadPool> pool_;
+  GlobalLocalizer global_;
+  LostDetector lost_;
+  std::vector<Particle> particles_;
+  int best_ = 0;
+  LocalizerState state_ = LocalizerState::kSearching;
+  std::optional<Pose2D> pending_pose_;
+  double pending_sigma_xy_ = 0.0, pending_sigma_theta_ = 0.0;
+  Pose2D update_odom_;  // odometry at the last filter update (or seeding)
+  std::optional<Pose2D> last_search_odom_;
+  std::optional<Pose2D> map_to_odom_;
+  size_t scans_ = 0, lost_count_ = 0, relocalizations_ = 0, searches_ = 0;
+};
+
+}  // namespace minor

@@ -1,0 +1,188 @@
+#include "minor/global_localizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+#include "minor/rng.h"
+#include "minor/scan_matcher.h"
+
+namespace minor {
+
+namespace {
+
+constexpr int kCoarseLevels = 7;  // blocks of up to 64 coarse cells
+constexpr int kFineLevels = 3;
+
+double scoreAt(const MatchGrid& grid, const std::vector<Point2D>& points, const Pose2D& pose) {
+  WindowSearch one;
+  one.centre = pose;
+  one.xy = 0.0;
+  one.theta = 0.0;
+  one.min_score = -1.0;
+  return searchWindow(grid, points, one).score;
+}
+
+}  // namespace
+
+const char* toString(GlobalResult::Status status) {
+  switch (status) {
+    case GlobalResult::Status::kFound:
+      return "found";
+    case GlobalResult::Status::kAmbiguous:
+      return "ambiguous";
+    case GlobalResult::Status::kNoMatch:
+      return "no match";
+    case GlobalResult::Status::kNoData:
+      return "no data";
+  }
+  return "?";
+}
+
+OccupancyGrid downsampleDarkest(const OccupancyGrid& grid, int factor) {
+  factor = std::max(1, factor);
+  OccupancyGrid out(grid.resolution() * factor);
+  int x0, y0, x1, y1;
+  if (!grid.bounds(&x0, &y0, &x1, &y1))
+    return out;
+  auto down = [&](int c) { return c >= 0 ? c / factor : -((-c + factor - 1) / factor); };
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      if (!grid.observed(x, y))
+        continue;
+      const int cx = down(x), cy = down(y);
+      const bool seen = out.observed(cx, cy);
+      uint16_t* cell = out.mutableCell(cx, cy);
+      *cell = seen ? std::min(*cell, grid.value(x, y)) : grid.value(x, y);
+    }
+  return out;
+}
+
+GlobalLocalizer::GlobalLocalizer(const OccupancyGrid& map, const GlobalLocalizerOptions& options)
+    : map_(map), options_(options) {
+  const int factor =
+      std::max(1, static_cast<int>(std::lround(options_.search_resolution / map.resolution())));
+  coarse_grid_ = downsampleDarkest(map, factor);
+  coarse_ = std::make_unique<MatchGrid>(coarse_grid_, kCoarseLevels);
+  fine_ = std::make_unique<MatchGrid>(map, kFineLevels);
+  int x0, y0, x1, y1;
+  if (map.bounds(&x0, &y0, &x1, &y1)) {
+    min_x_ = x0 * map.resolution();
+    min_y_ = y0 * map.resolution();
+    max_x_ = (x1 + 1) * map.resolution();
+    max_y_ = (y1 + 1) * map.resolution();
+  }
+}
+
+GlobalLocalizer::~GlobalLocalizer() = default;
+
+void GlobalLocalizer::addScan(const std::vector<Point2D>& hits, const Pose2D& odom) {
+  if (hits.empty())
+    return;
+  if (!window_.empty()) {
+    const Pose2D d = window_.back().odom.between(odom);
+    if (std::hypot(d.x, d.y) < options_.window_spacing &&
+        std::abs(d.theta) < options_.window_spacing)
+      return;
+  }
+  window_.push_back({odom, hits});
+  while (static_cast<int>(window_.size()) > std::max(1, options_.window_scans))
+    window_.pop_front();
+}
+
+void GlobalLocalizer::clearScans() {
+  window_.clear();
+}
+
+std::vector<Point2D> GlobalLocalizer::joinedPoints() const {
+  std::vector<Point2D> out;
+  if (window_.empty())
+    return out;
+  const Pose2D newest = window_.back().odom;
+  const double r2 = options_.max_range * options_.max_range;
+  const double cell = std::max(options_.point_spacing, 1e-3);
+  // One point per cell of `point_spacing`: the joined scans overlap, and the
+  // search's cost grows with its points.
+  std::unordered_set<long long> taken;
+  for (auto it = window_.rbegin(); it != window_.rend(); ++it) {
+    const Pose2D rel = newest.between(it->odom);
+    for (const Point2D& h : it->hits) {
+      const Point2D p = rel.transform(h);
+      if (p.x * p.x + p.y * p.y > r2)
+        continue;
+      const long long key = (static_cast<long long>(std::floor(p.x / cell)) << 32) ^
+                            (static_cast<long long>(std::floor(p.y / cell)) & 0xffffffffLL);
+      if (taken.insert(key).second)
+        out.push_back(p);
+    }
+  }
+  if (static_cast<int>(out.size()) > options_.max_points && options_.max_points > 0) {
+    // An even thinning keeps the scan's shape.
+    std::vector<Point2D> thin;
+    const double step = static_cast<double>(out.size()) / options_.max_points;
+    for (int k = 0; k < options_.max_points; ++k)
+      thin.push_back(out[static_cast<size_t>(k * step)]);
+    out.swap(thin);
+  }
+  return out;
+}
+
+GlobalResult GlobalLocalizer::search() const {
+  GlobalResult result;
+  const std::vector<Point2D> points = joinedPoints();
+  result.points = static_cast<int>(points.size());
+  result.scans = static_cast<int>(window_.size());
+  if (points.empty())
+    return result;
+  WindowSearch w;
+  w.centre = Pose2D(0.5 * (min_x_ + max_x_), 0.5 * (min_y_ + max_y_), 0.0);
+  w.xy = 0.5 * std::max(max_x_ - min_x_, max_y_ - min_y_);
+  w.theta = kPi;
+  w.min_score = options_.min_score;
+  const WindowMatch best = searchWindow(*coarse_, points, w);
+  result.evaluated += best.evaluated;
+  if (!best.found) {
+    result.status = GlobalResult::Status::kNoMatch;
+    return result;
+  }
+  // Another place nearly as good, clearly apart from the best (in position or
+  // in heading): the scans do not tell the two apart yet.
+  WindowSearch other = w;
+  other.min_score = std::max(options_.min_score, options_.ambiguity * best.score);
+  other.exclude = best.pose;
+  other.exclude_xy = options_.distinct_xy;
+  other.exclude_theta = options_.distinct_theta;
+  const WindowMatch second = searchWindow(*coarse_, points, other);
+  result.evaluated += second.evaluated;
+  result.score = best.score;
+  result.pose = best.pose;
+  if (second.found) {
+    result.status = GlobalResult::Status::kAmbiguous;
+    result.second = second.pose;
+    result.second_score = second.score;
+    return result;
+  }
+  // Refined on the map's own cells, then below them by the climb.
+  WindowSearch fine;
+  fine.centre = best.pose;
+  fine.xy = 1.5 * coarse_->resolution();
+  fine.theta = 0.03;
+  fine.min_score = -1.0;
+  const WindowMatch f = searchWindow(*fine_, points, fine);
+  result.evaluated += f.evaluated;
+  ScanMatcherOptions refine;
+  refine.sigma_xy = map_.resolution() * 0.5;
+  refine.sigma_theta = 0.005;
+  refine.max_iterations = 300;
+  refine.failures_before_halving = 20;
+  refine.max_halvings = 3;
+  refine.coarse_halvings = 0;
+  Rng rng(mixSeed(static_cast<uint64_t>(points.size())));
+  const MatchResult m = matchScan(map_, points, f.found ? f.pose : best.pose, refine, &rng);
+  result.pose = m.pose;
+  result.score = std::max(best.score, scoreAt(*coarse_, points, m.pose));
+  result.status = GlobalResult::Status::kFound;
+  return result;
+}
+
+}  // namespace minor

@@ -1,0 +1,262 @@
+#include "localization_runner.h"
+
+#include <ctime>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <tf2/exceptions.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include "map_files.h"
+#include "minor/atomic_file.h"
+#include "msg_conversion.h"
+#include "offline_runner.h"
+#include "scan_processor.h"
+
+namespace minor {
+
+namespace {
+
+constexpr size_t kMessagesPerCause = 5;  // printed per cause, then only counted
+
+double cpuSeconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
+
+// "x,y,yaw" in metres and radians.
+bool parsePose(const std::string& text, Pose2D* pose) {
+  std::stringstream in(text);
+  double v[3];
+  char sep;
+  if (!(in >> v[0] >> sep) || sep != ',' || !(in >> v[1] >> sep) || sep != ',' || !(in >> v[2]))
+    return false;
+  in >> std::ws;
+  if (!in.eof() || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
+    return false;
+  *pose = Pose2D(v[0], v[1], normalizeAngle(v[2]));
+  return true;
+}
+
+}  // namespace
+
+LocalizationRunner::LocalizationRunner(const NodeParams& params, const FixedMap& map,
+                                       const std::optional<Pose2D>& initial_pose)
+    : params_(params), map_(map), initial_pose_(initial_pose), tf_(ros::Duration(3600.0)) {}
+
+LocalizationRunner::~LocalizationRunner() = default;
+
+void LocalizationRunner::processScan(const sensor_msgs::LaserScan& scan) {
+  ++counts_.scans;
+  if (!localizer_) {
+    std::string note;
+    if (const auto parent =
+            baseFrameFallback(tf_, params_.base_frame, scan.header.frame_id, &note)) {
+      std::cerr << "slam_offline: " << note << "\n";
+      params_.base_frame = *parent;
+    }
+    localizer_ = std::make_unique<Localizer>(map_.grid, localizerOptions(params_.slam));
+    if (initial_pose_)
+      localizer_->setInitialPose(*initial_pose_);
+  }
+  const double t = scan.header.stamp.toSec();
+  if (counts_.first_stamp < 0)
+    counts_.first_stamp = t;
+  counts_.last_stamp = t;
+  if (scan.header.stamp.isZero() || t <= last_stamp_) {
+    ++counts_.rejected;
+    if (counts_.rejected <= kMessagesPerCause)
+      std::cerr << "slam_offline: scan at " << t << " s is out of order or unstamped; skipped\n";
+    return;
+  }
+  Pose2D odom;
+  geometry_msgs::TransformStamped base_to_laser;
+  try {
+    base_to_laser =
+        tf_.lookupTransform(params_.base_frame, scan.header.frame_id, scan.header.stamp);
+    odom = poseFromTransform(
+        tf_.lookupTransform(params_.odom_frame, params_.base_frame, scan.header.stamp).transform);
+  } catch (const tf2::TransformException& e) {
+    if (++counts_.no_tf <= kMessagesPerCause)
+      std::cerr << "slam_offline: no transform at " << t << " s: " << e.what() << "\n";
+    return;
+  }
+  ScanPoints points;
+  const ScanStatus status = convertScan(fromMsg(scan), mountFromTransform(base_to_laser.transform),
+                                        params_.slam.scan, &points);
+  if (status != ScanStatus::kOk) {
+    if (++counts_.rejected <= kMessagesPerCause)
+      std::cerr << "slam_offline: scan rejected: " << toString(status) << "\n";
+    return;
+  }
+  last_stamp_ = t;
+  const LocalizationUpdate u = localizer_->addScan(points, t, odom);
+  if (u.updated)
+    ++counts_.updates;
+  if (!u.has_pose)
+    return;
+  if (u.relocalized && counts_.localized_at < 0.0)
+    counts_.localized_at = t;
+  if (last_map_to_odom_ && !u.relocalized) {
+    const Pose2D& a = *last_map_to_odom_;
+    counts_.max_step_xy =
+        std::max(counts_.max_step_xy, std::hypot(u.map_to_odom.x - a.x, u.map_to_odom.y - a.y));
+    counts_.max_step_theta =
+        std::max(counts_.max_step_theta, std::abs(normalizeAngle(u.map_to_odom.theta - a.theta)));
+  }
+  last_map_to_odom_ = u.map_to_odom;
+  ++counts_.localized;
+  trajectory_.push_back({t, u.pose});
+}
+
+bool LocalizationRunner::playBag(const std::string& path, const std::string& scan_topic,
+                                 std::string* error) {
+  rosbag::Bag bag;
+  try {
+    bag.open(path, rosbag::bagmode::Read);
+  } catch (const rosbag::BagException& e) {
+    *error = "cannot read bag " + path + ": " + e.what();
+    return false;
+  }
+  std::set<std::string> topics;
+  {
+    rosbag::View all(bag);
+    for (const rosbag::ConnectionInfo* c : all.getConnections())
+      topics.insert(c->topic);
+  }
+  if (!topics.count(scan_topic) || (!topics.count("/tf") && !topics.count("/tf_static"))) {
+    *error = path + " lacks the expected topics (" + scan_topic + " and /tf or /tf_static)";
+    return false;
+  }
+  std::deque<sensor_msgs::LaserScan::ConstPtr> pending;
+  double latest_tf = -1.0;
+  rosbag::View view(bag, rosbag::TopicQuery({scan_topic, "/tf", "/tf_static"}));
+  for (const rosbag::MessageInstance& m : view) {
+    if (m.getTopic() == "/tf" || m.getTopic() == "/tf_static") {
+      const auto msg = m.instantiate<tf2_msgs::TFMessage>();
+      if (!msg)
+        continue;
+      const bool is_static = m.getTopic() == "/tf_static";
+      for (const auto& tr : msg->transforms) {
+        try {
+          tf_.setTransform(tr, "bag", is_static);
+        } catch (const std::exception&) {
+        }
+        if (!is_static)
+          latest_tf = std::max(latest_tf, tr.header.stamp.toSec());
+      }
+    } else {
+      const auto scan = m.instantiate<sensor_msgs::LaserScan>();
+      if (!scan) {
+        *error = scan_topic + " is not sensor_msgs/LaserScan in " + path;
+        return false;
+      }
+      pending.push_back(scan);
+    }
+    // A scan waits until tf has caught up with its stamp.
+    while (!pending.empty() && pending.front()->header.stamp.toSec() <= latest_tf) {
+      processScan(*pending.front());
+      pending.pop_front();
+    }
+  }
+  for (; !pending.empty(); pending.pop_front())
+    processScan(*pending.front());
+  return true;
+}
+
+bool LocalizationRunner::play(const std::vector<std::string>& bags, const std::string& scan_topic,
+                              std::string* error) {
+  const auto start = std::chrono::steady_clock::now();
+  const double cpu0 = cpuSeconds();
+  for (const std::string& path : bags)
+    if (!playBag(path, scan_topic, error))
+      return false;
+  wall_time_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  cpu_time_ = cpuSeconds() - cpu0;
+  return true;
+}
+
+bool LocalizationRunner::writeOutputs(const std::string& out_dir, std::string* summary_text,
+                                      std::string* error) const {
+  if (!writeFileAtomically(out_dir + "/trajectory.csv", formatTrajectoryCsv(trajectory_), error))
+    return false;
+  const LocalizationCounts& c = counts_;
+  const double duration = c.last_stamp - c.first_stamp;
+  const double wall = std::max(wall_time_, 1e-9);
+  char summary[2048];
+  std::snprintf(
+      summary, sizeof(summary),
+      "mode: localization\nmap_source: %s\nscans: %zu\nscans_localized: %zu\nscans_rejected: %zu\n"
+      "scans_without_tf: %zu\nfilter_updates: %zu\nparticles: %d\n"
+      "localized_at_s: %.6f\nlocalized_after_s: %.3f\nlost_count: %zu\nrelocalizations: %zu\n"
+      "global_searches: %zu\nmax_map_odom_step_m: %.4f\nmax_map_odom_step_rad: %.4f\n"
+      "wall_time_s: %.3f\ncpu_time_s: %.3f\ndata_duration_s: %.3f\nreal_time_factor: %.1f\n"
+      "peak_rss_mb: %.1f\n",
+      map_.source.c_str(), c.scans, c.localized, c.rejected, c.no_tf, c.updates,
+      params_.slam.particles, c.localized_at,
+      c.localized_at >= 0.0 ? c.localized_at - c.first_stamp : -1.0,
+      localizer_ ? localizer_->lostCount() : 0, localizer_ ? localizer_->relocalizations() : 0,
+      localizer_ ? localizer_->globalSearches() : 0, c.max_step_xy, c.max_step_theta, wall_time_,
+      cpu_time_, duration, duration / wall, peakRssMb());
+  if (!writeFileAtomically(out_dir + "/summary.yaml", summary, error))
+    return false;
+  *summary_text = summary;
+  return true;
+}
+
+int runOfflineLocalization(const NodeParams& params, const std::string& map_yaml,
+                           const std::string& initial_pose, const std::vector<std::string>& bags,
+                           const std::string& scan_topic, const std::string& out_dir) {
+  std::optional<Pose2D> start;
+  if (!initial_pose.empty()) {
+    Pose2D p;
+    if (!parsePose(initial_pose, &p)) {
+      std::cerr << "slam_offline: --initial-pose needs X,Y,YAW (m, m, rad), not '" << initial_pose
+                << "'\n";
+      return 2;
+    }
+    start = p;
+  }
+  FixedMap map;
+  std::string error;
+  FixedMapOptions options;
+  options.hole_width = params.slam.map.hole_width;
+  if (!loadFixedMap(expandHome(map_yaml), options, &map, &error)) {
+    std::cerr << "slam_offline: cannot use the map: " << error << "\n";
+    return 2;
+  }
+  if (std::abs(map.grid.resolution() - params.slam.resolution) > 1e-9)
+    std::cerr << "slam_offline: note: the map's resolution (" << map.grid.resolution()
+              << " m) is used, not the parameter's (" << params.slam.resolution << " m)\n";
+  if (!prepareOutputFolder(out_dir, &error)) {
+    std::cerr << "slam_offline: " << error << "\n";
+    return 2;
+  }
+  LocalizationRunner runner(params, map, start);
+  if (!runner.play(bags, scan_topic, &error)) {
+    std::cerr << "slam_offline: " << error << "\n";
+    return 2;
+  }
+  if (runner.counts().localized == 0) {
+    std::cerr << "slam_offline: the robot was never localized (" << runner.counts().scans
+              << " scans read, " << runner.counts().no_tf << " without tf, "
+              << runner.counts().rejected << " rejected)\n";
+  }
+  std::string summary;
+  if (!runner.writeOutputs(out_dir, &summary, &error)) {
+    std::cerr << "slam_offline: " << error << "\n";
+    return 4;
+  }
+  std::cout << summary;
+  return runner.counts().localized == 0 ? 3 : 0;
+}
+
+}  // namespace minor
