@@ -51,6 +51,8 @@ struct WindowSearch {
   /// the second search of the ambiguity check.
   std::optional<Pose2D> exclude;
   double exclude_xy = 0.0, exclude_theta = 0.0;
+  /// More poses skipped the same way (the global search's further candidates).
+  std::vector<Pose2D> exclude_also;
 };
 
 struct WindowMatch {

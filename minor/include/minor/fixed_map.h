@@ -3,7 +3,9 @@
 // YAML/PGM made by another tool. Nothing is ever written into it.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "minor/map_export.h"
 #include "minor/occupancy_grid.h"

@@ -26,11 +26,19 @@ struct GlobalLocalizerOptions {
   /// least `window_spacing` of travel (m, or the same in rad of turn) apart.
   int window_scans = 6;
   double window_spacing = 0.25;  // m
-  /// A pose is taken only if its points score at least this (0..1: the mean
-  /// darkness of the cells under them) ...
-  double min_score = 0.5;
-  /// ... and no pose farther than `distinct_xy` / `distinct_theta` from it
-  /// scores `ambiguity` times as much.
+  /// Candidates: the best pose on the coarse grid if its points score at least
+  /// this there (0..1: the mean darkness of the cells under them), and up to
+  /// `candidates` - 1 more, each clearly apart from the others, scoring at least
+  /// `candidate_ratio` times the best.
+  double min_score = 0.3;
+  int candidates = 4;
+  double candidate_ratio = 0.8;
+  /// Each refined on the map's own cells and scored by the matcher's fit (1 -
+  /// the mean cell value under the points: free space counts against); the best
+  /// is taken if it scores at least `min_fine_score` and no other candidate clearly apart from it
+  /// (farther than `distinct_xy` or turned more than `distinct_theta`) scores
+  /// `ambiguity` times as much above 0.5 (what points in unknown space score).
+  double min_fine_score = 0.6;
   double ambiguity = 0.9;
   double distinct_xy = 0.6;      // m
   double distinct_theta = 0.35;  // rad

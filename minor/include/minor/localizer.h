@@ -21,7 +21,9 @@
 namespace minor {
 
 struct LocalizerOptions {
-  int particles = 8;
+  /// Fewer than mapping needs: the map is fixed and the global search, not the
+  /// cloud, recovers from a wrong pose (2 and 4 give the same accuracy on ACES).
+  int particles = 2;
   /// As in mapping (SlamOptions): the fit's temperatures and the prior's floor.
   double weight_temperature = 7.0;
   double match_temperature = 7.0;

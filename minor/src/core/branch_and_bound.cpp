@@ -89,13 +89,21 @@ struct Search {
   }
 
   bool excluded(const Candidate& c) const {
-    if (!window.exclude)
+    if (!window.exclude && window.exclude_also.empty())
       return false;
     const double r = grid.resolution();
     const double x = window.centre.x + (c.dx - half) * r, y = window.centre.y + (c.dy - half) * r;
-    return std::hypot(x - window.exclude->x, y - window.exclude->y) < window.exclude_xy &&
-           std::abs(normalizeAngle(angles[static_cast<size_t>(c.angle)] - window.exclude->theta)) <
-               window.exclude_theta;
+    const double a = angles[static_cast<size_t>(c.angle)];
+    auto near = [&](const Pose2D& e) {
+      return std::hypot(x - e.x, y - e.y) < window.exclude_xy &&
+             std::abs(normalizeAngle(a - e.theta)) < window.exclude_theta;
+    };
+    if (window.exclude && near(*window.exclude))
+      return true;
+    for (const Pose2D& e : window.exclude_also)
+      if (near(e))
+        return true;
+    return false;
   }
 
   // Best-first depth-first descent: a block is only opened while its bound can

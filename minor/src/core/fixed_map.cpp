@@ -354,6 +354,18 @@ bool loadFixedMap(const std::string& yaml_path, const FixedMapOptions& options, 
     base = base.substr(0, dot);
   const std::string raw_path = base + ".minorgrid";
   if (options.prefer_minorgrid && std::ifstream(raw_path).good()) {
+    // The header's size must agree with the file's before anything is allocated
+    // for it: a corrupt header must not ask for gigabytes.
+    std::ifstream raw_file(raw_path, std::ios::binary | std::ios::ate);
+    const long long bytes = static_cast<long long>(raw_file.tellg());
+    raw_file.seekg(10);
+    int32_t wh[2] = {0, 0};
+    raw_file.read(reinterpret_cast<char*>(wh), sizeof(wh));
+    const long long cells = static_cast<long long>(wh[0]) * wh[1];
+    if (!raw_file || wh[0] <= 0 || wh[1] <= 0 || cells > kMaxPixels ||
+        bytes < 10 + static_cast<long long>(sizeof(wh)) + 24 + 3 * cells)
+      return fail(error, raw_path + ": truncated or not a MINORGRID1 file (" +
+                             std::to_string(bytes) + " bytes)");
     DenseMap raw;
     if (!loadRawGrid(raw_path, &raw, &why))
       return fail(error, why);

@@ -6,6 +6,7 @@
 
 #include "minor/rng.h"
 #include "minor/scan_matcher.h"
+#include "minor/sensor_model.h"
 
 namespace minor {
 
@@ -13,15 +14,7 @@ namespace {
 
 constexpr int kCoarseLevels = 7;  // blocks of up to 64 coarse cells
 constexpr int kFineLevels = 3;
-
-double scoreAt(const MatchGrid& grid, const std::vector<Point2D>& points, const Pose2D& pose) {
-  WindowSearch one;
-  one.centre = pose;
-  one.xy = 0.0;
-  one.theta = 0.0;
-  one.min_score = -1.0;
-  return searchWindow(grid, points, one).score;
-}
+constexpr double kUnknownFit = 0.5;  // the fit score of points on never-seen cells
 
 }  // namespace
 
@@ -145,31 +138,22 @@ GlobalResult GlobalLocalizer::search() const {
     result.status = GlobalResult::Status::kNoMatch;
     return result;
   }
-  // Another place nearly as good, clearly apart from the best (in position or
-  // in heading): the scans do not tell the two apart yet.
-  WindowSearch other = w;
-  other.min_score = std::max(options_.min_score, options_.ambiguity * best.score);
-  other.exclude = best.pose;
-  other.exclude_xy = options_.distinct_xy;
-  other.exclude_theta = options_.distinct_theta;
-  const WindowMatch second = searchWindow(*coarse_, points, other);
-  result.evaluated += second.evaluated;
-  result.score = best.score;
-  result.pose = best.pose;
-  if (second.found) {
-    result.status = GlobalResult::Status::kAmbiguous;
-    result.second = second.pose;
-    result.second_score = second.score;
-    return result;
+  // The coarse grid finds candidates; the map's own cells judge them. Every
+  // place clearly apart from those found already (in position or in heading)
+  // that scores near the best on the coarse grid is one.
+  std::vector<Pose2D> candidates = {best.pose};
+  for (int k = 1; k < options_.candidates; ++k) {
+    WindowSearch other = w;
+    other.min_score = std::max(options_.min_score, options_.candidate_ratio * best.score);
+    other.exclude_also = candidates;
+    other.exclude_xy = options_.distinct_xy;
+    other.exclude_theta = options_.distinct_theta;
+    const WindowMatch m = searchWindow(*coarse_, points, other);
+    result.evaluated += m.evaluated;
+    if (!m.found)
+      break;
+    candidates.push_back(m.pose);
   }
-  // Refined on the map's own cells, then below them by the climb.
-  WindowSearch fine;
-  fine.centre = best.pose;
-  fine.xy = 1.5 * coarse_->resolution();
-  fine.theta = 0.03;
-  fine.min_score = -1.0;
-  const WindowMatch f = searchWindow(*fine_, points, fine);
-  result.evaluated += f.evaluated;
   ScanMatcherOptions refine;
   refine.sigma_xy = map_.resolution() * 0.5;
   refine.sigma_theta = 0.005;
@@ -177,10 +161,48 @@ GlobalResult GlobalLocalizer::search() const {
   refine.failures_before_halving = 20;
   refine.max_halvings = 3;
   refine.coarse_halvings = 0;
-  Rng rng(mixSeed(static_cast<uint64_t>(points.size())));
-  const MatchResult m = matchScan(map_, points, f.found ? f.pose : best.pose, refine, &rng);
-  result.pose = m.pose;
-  result.score = std::max(best.score, scoreAt(*coarse_, points, m.pose));
+  struct Refined {
+    Pose2D pose;
+    double score;
+  };
+  std::vector<Refined> refined;
+  for (const Pose2D& c : candidates) {
+    WindowSearch fine;
+    fine.centre = c;
+    fine.xy = 1.5 * coarse_->resolution();
+    fine.theta = 0.03;
+    fine.min_score = -1.0;
+    const WindowMatch f = searchWindow(*fine_, points, fine);
+    result.evaluated += f.evaluated;
+    Rng rng(mixSeed(static_cast<uint64_t>(points.size() + refined.size())));
+    const MatchResult m = matchScan(map_, points, f.found ? f.pose : c, refine, &rng);
+    // Judged by the matcher's own fit, which tells free space (a point where
+    // the map saw through) from unknown: a wrong place puts points in rooms.
+    refined.push_back({m.pose, 1.0 - scoreScan(map_, points, m.pose).normalized()});
+  }
+  std::sort(refined.begin(), refined.end(),
+            [](const Refined& a, const Refined& b) { return a.score > b.score; });
+  result.pose = refined[0].pose;
+  result.score = refined[0].score;
+  if (result.score < options_.min_fine_score) {
+    result.status = GlobalResult::Status::kNoMatch;
+    return result;
+  }
+  for (size_t k = 1; k < refined.size(); ++k) {
+    const Pose2D& p = refined[k].pose;
+    const bool apart =
+        std::hypot(p.x - result.pose.x, p.y - result.pose.y) >= options_.distinct_xy ||
+        std::abs(normalizeAngle(p.theta - result.pose.theta)) >= options_.distinct_theta;
+    // Nearly as good, counted above what a scan lying wholly in unknown space
+    // would score (0.5): that much any pose gets for nothing.
+    if (apart &&
+        refined[k].score - kUnknownFit >= options_.ambiguity * (result.score - kUnknownFit)) {
+      result.status = GlobalResult::Status::kAmbiguous;
+      result.second = p;
+      result.second_score = refined[k].score;
+      return result;
+    }
+  }
   result.status = GlobalResult::Status::kFound;
   return result;
 }

@@ -37,7 +37,7 @@ const char* toString(LocalizerState state) {
 
 LocalizerOptions localizerOptions(const SlamOptions& slam) {
   LocalizerOptions o;
-  o.particles = slam.particles;
+
   o.weight_temperature = slam.weight_temperature;
   o.match_temperature = slam.match_temperature;
   o.prior_min_xy = slam.prior_min_xy;
