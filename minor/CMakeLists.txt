@@ -113,6 +113,7 @@ install(DIRECTORY include/${PROJECT_NAME}/
 catkin_install_python(PROGRAMS
   scripts/autodrive
   scripts/benchmark_live
+  scripts/benchmark_localize
   scripts/benchmark_radish
   scripts/demo_recorder
   scripts/benchmark_sim

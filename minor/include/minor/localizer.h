@@ -112,7 +112,8 @@ class Localizer {
   Pose2D trackBest(const ScanPoints& points, const Pose2D& delta, double stamp) const;
   MatchPrior motionPrior(const Pose2D& predicted, const Pose2D& delta) const;
   std::array<double, 9> particleCovariance() const;
-  std::array<double, 9> poseCovariance(const ScanPoints& points, const Pose2D& pose) const;
+  /// The inverse curvature of the match cost at `pose`.
+  std::array<double, 9> matchCovariance(const ScanPoints& points, const Pose2D& pose) const;
   bool searchDue(const Pose2D& odom) const;
 
   const OccupancyGrid& map_;
@@ -128,6 +129,8 @@ class Localizer {
   Pose2D update_odom_;  // odometry at the last filter update (or seeding)
   std::optional<Pose2D> last_search_odom_;
   std::optional<Pose2D> map_to_odom_;
+  std::array<double, 9> match_covariance_{};
+  bool have_match_covariance_ = false;
   size_t scans_ = 0, lost_count_ = 0, relocalizations_ = 0, searches_ = 0;
 };
 

@@ -176,9 +176,9 @@ std::array<double, 9> Localizer::particleCovariance() const {
   return c;
 }
 
-std::array<double, 9> Localizer::poseCovariance(const ScanPoints& points,
-                                                const Pose2D& pose) const {
-  std::array<double, 9> c = particleCovariance();
+std::array<double, 9> Localizer::matchCovariance(const ScanPoints& points,
+                                                 const Pose2D& pose) const {
+  std::array<double, 9> c{};
   if (points.match.empty())
     return c;
   // The match's uncertainty: the inverse of its cost's curvature (a Laplace
@@ -194,7 +194,7 @@ std::array<double, 9> Localizer::poseCovariance(const ScanPoints& points,
       boundedInformation(0.5 * (m + m.transpose()), kMinInformation, kMaxInformation).inverse();
   for (int r = 0; r < 3; ++r)
     for (int k = 0; k < 3; ++k)
-      c[static_cast<size_t>(r * 3 + k)] += cov(r, k);
+      c[static_cast<size_t>(r * 3 + k)] = cov(r, k);
   return c;
 }
 
@@ -274,7 +274,15 @@ LocalizationUpdate Localizer::addScan(const ScanPoints& points, double stamp, co
   u.state = state_;
   u.has_pose = true;
   u.pose = estimate;
-  u.covariance = poseCovariance(points, estimate);
+  // The match's part is worked out at updates only (it changes little between
+  // them, and costs as much as a tracking climb).
+  if (u.updated || u.relocalized || !have_match_covariance_) {
+    match_covariance_ = matchCovariance(points, estimate);
+    have_match_covariance_ = true;
+  }
+  u.covariance = particleCovariance();
+  for (size_t i = 0; i < 9; ++i)
+    u.covariance[i] += match_covariance_[i];
 
   // map->odom: the one allowed jump at a (re)seeding, small steps otherwise.
   const Pose2D target = estimate.compose(odom.inverse());

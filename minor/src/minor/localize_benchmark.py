@@ -85,7 +85,7 @@ def score(loc_dir, map_dir, relations):
         "kuemmerle_loc_m": k_loc.get("trans_mean_m", float("nan")),
         "kuemmerle_map_m": k_map.get("trans_mean_m", float("nan")),
         "relations": k_loc.get("n_used", 0),
-        "rtf": s["real_time_factor"], "wall_s": s["wall_time_s"], "cpu_s": s.get("cpu_time_s"),
+        "data_s": s["data_duration_s"], "rtf": s["real_time_factor"], "wall_s": s["wall_time_s"], "cpu_s": s.get("cpu_time_s"),
         "lost": s["lost_count"], "relocalizations": s["relocalizations"],
         "scans": s["scans"], "localized_scans": s["scans_localized"],
         "max_step_m": s.get("max_map_odom_step_m"), "rss_mb": s["peak_rss_mb"],
