@@ -17,7 +17,7 @@ namespace minor {
 struct GlobalLocalizerOptions {
   /// The whole-map search runs on a copy of the map this coarse (the darkest
   /// cell of each block), then is refined on the map itself.
-  double search_resolution = 0.1;  // m
+  double search_resolution = 0.2;  // m
   /// Hits used: within this range of the robot, one per `point_spacing`, at most `max_points`.
   double max_range = 20.0;      // m
   double point_spacing = 0.15;  // m
@@ -29,10 +29,13 @@ struct GlobalLocalizerOptions {
   /// Candidates: the best pose on the coarse grid if its points score at least
   /// this there (0..1: the mean darkness of the cells under them), and up to
   /// `candidates` - 1 more, each clearly apart from the others, scoring at least
-  /// `candidate_ratio` times the best.
+  /// `candidate_ratio` times the best. A second scoring `coarse_ambiguity` times
+  /// the best already there makes the answer ambiguous (a long corridor: 0.98
+  /// and more on the ACES log; a room turned half round: 0.93).
   double min_score = 0.3;
-  int candidates = 4;
+  int candidates = 2;
   double candidate_ratio = 0.8;
+  double coarse_ambiguity = 0.97;
   /// Each refined on the map's own cells and scored by the matcher's fit (1 -
   /// the mean cell value under the points: free space counts against); the best
   /// is taken if it scores at least `min_fine_score` and no other candidate clearly apart from it

@@ -46,7 +46,7 @@ struct LocalizerOptions {
   double max_correction_xy = 0.02;      // m
   double max_correction_theta = 0.005;  // rad
   /// While searching (no pose, or lost), one global search per this much travel.
-  double search_travel = 0.3;  // m (the same in rad of turn)
+  double search_travel = 0.5;  // m (the same in rad of turn)
   GlobalLocalizerOptions global;
   QualityOptions quality;
 };

@@ -142,6 +142,7 @@ GlobalResult GlobalLocalizer::search() const {
   // place clearly apart from those found already (in position or in heading)
   // that scores near the best on the coarse grid is one.
   std::vector<Pose2D> candidates = {best.pose};
+  std::vector<double> coarse_scores = {best.score};
   for (int k = 1; k < options_.candidates; ++k) {
     WindowSearch other = w;
     other.min_score = std::max(options_.min_score, options_.candidate_ratio * best.score);
@@ -153,6 +154,17 @@ GlobalResult GlobalLocalizer::search() const {
     if (!m.found)
       break;
     candidates.push_back(m.pose);
+    coarse_scores.push_back(m.score);
+  }
+  // Two places alike already on the coarse grid: the scans do not tell them
+  // apart (two alike rooms, a long corridor), whatever the refinement says.
+  if (candidates.size() > 1 && coarse_scores[1] >= options_.coarse_ambiguity * best.score) {
+    result.status = GlobalResult::Status::kAmbiguous;
+    result.score = best.score;
+    result.pose = best.pose;
+    result.second = candidates[1];
+    result.second_score = coarse_scores[1];
+    return result;
   }
   ScanMatcherOptions refine;
   refine.sigma_xy = map_.resolution() * 0.5;

@@ -101,6 +101,17 @@ void LocalizationRunner::processScan(const sensor_msgs::LaserScan& scan) {
   const LocalizationUpdate u = localizer_->addScan(points, t, odom);
   if (u.updated)
     ++counts_.updates;
+  // The first searches and every loss, so that a run that takes long to
+  // localize says why.
+  if (u.searched && ++counts_.searches_told <= kMessagesPerCause)
+    std::fprintf(stderr,
+                 "slam_offline: global search at %.3f s: %s (fit %.3f at %.2f, %.2f, %.2f; second "
+                 "%.3f at %.2f, %.2f; %d points of %d scans)\n",
+                 t, toString(u.search.status), u.search.score, u.search.pose.x, u.search.pose.y,
+                 u.search.pose.theta, u.search.second_score, u.search.second.x, u.search.second.y,
+                 u.search.points, u.search.scans);
+  if (u.became_lost)
+    std::fprintf(stderr, "slam_offline: lost at %.3f s (match %.2f)\n", t, u.quality.match);
   if (!u.has_pose)
     return;
   if (u.relocalized && counts_.localized_at < 0.0)

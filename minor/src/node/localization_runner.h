@@ -28,6 +28,7 @@ struct LocalizationCounts {
   double localized_at = -1.0;                    // s: stamp of the first scan with a verified pose
   double max_step_xy = 0.0;                      // m: largest map->odom step while tracking
   double max_step_theta = 0.0;                   // rad
+  size_t searches_told = 0;                      // global searches reported on stderr
 };
 
 class LocalizationRunner {
