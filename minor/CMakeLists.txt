@@ -80,7 +80,10 @@ target_link_libraries(benchmark_building ${PROJECT_NAME}_core)
 
 # --- the ROS shell: message conversion, parameters, the node, the offline runner ---
 add_library(${PROJECT_NAME}_ros
+  src/node/amcl_names.cpp
   src/node/gmapping_names.cpp
+  src/node/localization_node.cpp
+  src/node/localization_params.cpp
   src/node/localization_runner.cpp
   src/node/map_files.cpp
   src/node/map_publisher.cpp
@@ -102,10 +105,13 @@ add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
 add_executable(slam_node src/node/slam_node_main.cpp)
 target_link_libraries(slam_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
+add_executable(localization_node src/node/localization_node_main.cpp)
+target_link_libraries(localization_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+
 add_executable(slam_offline src/node/slam_offline.cpp)
 target_link_libraries(slam_offline ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
-install(TARGETS benchmark_building benchmark_core ${PROJECT_NAME}_core ${PROJECT_NAME}_ros slam_node slam_offline
+install(TARGETS benchmark_building benchmark_core ${PROJECT_NAME}_core ${PROJECT_NAME}_ros localization_node slam_node slam_offline
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
