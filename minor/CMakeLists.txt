@@ -47,9 +47,9 @@ add_library(${PROJECT_NAME}_core
   src/core/dense_trajectory.cpp
   src/core/fixed_map.cpp
   src/core/global_localizer.cpp
+  src/core/laser_scan.cpp
   src/core/localization_quality.cpp
   src/core/localizer.cpp
-  src/core/laser_scan.cpp
   src/core/loop_back_end.cpp
   src/core/loop_closer.cpp
   src/core/map_export.cpp
@@ -111,7 +111,7 @@ target_link_libraries(localization_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 add_executable(slam_offline src/node/slam_offline.cpp)
 target_link_libraries(slam_offline ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
-install(TARGETS benchmark_building benchmark_core ${PROJECT_NAME}_core ${PROJECT_NAME}_ros localization_node slam_node slam_offline
+install(TARGETS benchmark_building benchmark_core localization_node ${PROJECT_NAME}_core ${PROJECT_NAME}_ros slam_node slam_offline
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

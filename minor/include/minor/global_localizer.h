@@ -32,7 +32,7 @@ struct GlobalLocalizerOptions {
   /// `candidate_ratio` times the best. A second scoring `coarse_ambiguity` times
   /// the best already there makes the answer ambiguous (a long corridor: 0.98
   /// and more on the ACES log; a room turned half round: 0.93).
-  double min_score = 0.3;
+  double min_score = 0.45;
   int candidates = 2;
   double candidate_ratio = 0.8;
   double coarse_ambiguity = 0.97;

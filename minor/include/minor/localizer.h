@@ -6,6 +6,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "minor/global_localizer.h"
@@ -45,8 +46,14 @@ struct LocalizerOptions {
   /// While tracking, map->odom moves at most this much per scan.
   double max_correction_xy = 0.02;      // m
   double max_correction_theta = 0.005;  // rad
-  /// While searching (no pose, or lost), one global search per this much travel.
+  /// While searching (no pose, or lost), one global search per this much travel
+  /// (farther apart while they keep failing).
   double search_travel = 0.5;  // m (the same in rad of turn)
+  /// A found pose is taken when the next search finds it again, moved by
+  /// odometry, within confirm_xy / confirm_theta (0 confirmations: at once).
+  int confirmations = 1;
+  double confirm_xy = 0.3;     // m
+  double confirm_theta = 0.1;  // rad
   GlobalLocalizerOptions global;
   QualityOptions quality;
 };
@@ -128,9 +135,11 @@ class Localizer {
   double pending_sigma_xy_ = 0.0, pending_sigma_theta_ = 0.0;
   Pose2D update_odom_;  // odometry at the last filter update (or seeding)
   std::optional<Pose2D> last_search_odom_;
+  std::optional<std::pair<Pose2D, Pose2D>> candidate_;  // found, unconfirmed: pose, odometry
   std::optional<Pose2D> map_to_odom_;
   std::array<double, 9> match_covariance_{};
   bool have_match_covariance_ = false;
+  size_t failed_searches_ = 0;  // in a row
   size_t scans_ = 0, lost_count_ = 0, relocalizations_ = 0, searches_ = 0;
 };
 

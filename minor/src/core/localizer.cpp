@@ -73,6 +73,8 @@ void Localizer::setInitialPose(const Pose2D& pose, double sigma_xy, double sigma
 
 void Localizer::startGlobalLocalization() {
   state_ = LocalizerState::kSearching;
+  failed_searches_ = 0;
+  candidate_.reset();
   pending_pose_.reset();
   last_search_odom_.reset();
   lost_.reset();
@@ -201,8 +203,12 @@ std::array<double, 9> Localizer::matchCovariance(const ScanPoints& points,
 bool Localizer::searchDue(const Pose2D& odom) const {
   if (!last_search_odom_)
     return true;
+  // Searches that keep failing (the robot is off the map, or in a long stretch
+  // of alike places) come farther apart: twice as far after every four, up to
+  // eight times.
+  const double every = options_.search_travel * (1 << std::min<size_t>(failed_searches_ / 4, 3));
   const Pose2D d = last_search_odom_->between(odom);
-  return travel(d) >= options_.search_travel || std::abs(d.theta) >= options_.search_travel;
+  return travel(d) >= every || std::abs(d.theta) >= every;
 }
 
 LocalizationUpdate Localizer::addScan(const ScanPoints& points, double stamp, const Pose2D& odom) {
@@ -222,10 +228,29 @@ LocalizationUpdate Localizer::addScan(const ScanPoints& points, double stamp, co
     u.searched = true;
     u.search = global_.search();
     ++searches_;
+    ++failed_searches_;
     last_search_odom_ = odom;
+    std::optional<Pose2D> verified;
     if (u.search.status == GlobalResult::Status::kFound) {
       // The search answers for the newest scan it kept; odometry brings it here.
       const Pose2D at = u.search.pose.compose(global_.newestOdom().between(odom));
+      // Taken only when the next search, after more travel, finds the same place
+      // (moved by odometry): one scan of a corridor can fit a wrong one well.
+      if (candidate_) {
+        const Pose2D expected = candidate_->first.compose(candidate_->second.between(odom));
+        if (travel(expected.between(at)) < options_.confirm_xy &&
+            std::abs(normalizeAngle(at.theta - expected.theta)) < options_.confirm_theta)
+          verified = at;
+      }
+      candidate_ = std::make_pair(at, odom);
+      if (options_.confirmations == 0)
+        verified = at;
+    } else {
+      candidate_.reset();
+    }
+    if (verified) {
+      const Pose2D at = *verified;
+      candidate_.reset();
       const bool same_place =
           had_pose && travel(estimate.between(at)) < options_.global.distinct_xy &&
           std::abs(normalizeAngle(at.theta - estimate.theta)) < options_.global.distinct_theta;
@@ -238,6 +263,8 @@ LocalizationUpdate Localizer::addScan(const ScanPoints& points, double stamp, co
       }
     }
   }
+  if (u.relocalized || (u.searched && state_ == LocalizerState::kTracking))
+    failed_searches_ = 0;
   if (u.relocalized) {
     if (had_pose || relocalizations_ > 0 || map_to_odom_)
       ++relocalizations_;
@@ -270,6 +297,7 @@ LocalizationUpdate Localizer::addScan(const ScanPoints& points, double stamp, co
     global_.clearScans();
     global_.addScan(points.hits, odom);
     last_search_odom_.reset();
+    candidate_.reset();
   }
   u.state = state_;
   u.has_pose = true;

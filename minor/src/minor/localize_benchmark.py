@@ -62,6 +62,31 @@ def pose_errors(loc, ref, max_dt=1e-3):
     return d, a
 
 
+def rigid_fit(a, b):
+    """The rotation and translation (2D) that best carry points ``a`` onto ``b``
+    (least squares, Umeyama without scale): (R, t)."""
+    ca, cb = a.mean(axis=0), b.mean(axis=0)
+    u, _, vt = np.linalg.svd((a - ca).T @ (b - cb))
+    r = (u @ vt).T
+    if np.linalg.det(r) < 0:
+        vt[-1] *= -1
+        r = (u @ vt).T
+    return r, cb - r @ ca
+
+
+def aligned_distances(loc, ref, max_dt=1e-3):
+    """Distances after the best rigid fit of ``loc`` onto ``ref``: for a map made
+    from part of a log, whose frame agrees with the whole log's map only where
+    the two maps agree."""
+    idx = nearest_indices(ref.t, loc.t, max_dt)
+    ok = idx >= 0
+    a, b = loc.xy[ok], ref.xy[idx[ok]]
+    if len(a) < 3:
+        return np.zeros(0)
+    r, t = rigid_fit(a, b)
+    return np.hypot(*((a @ r.T + t) - b).T)
+
+
 def score(loc_dir, map_dir, relations):
     """The figures of one localization run against its mapping run."""
     with open(os.path.join(loc_dir, "summary.yaml")) as f:
@@ -69,6 +94,7 @@ def score(loc_dir, map_dir, relations):
     loc = load_csv(os.path.join(loc_dir, "trajectory.csv"))
     ref = load_csv(os.path.join(map_dir, "trajectory.csv"))
     d, a = pose_errors(loc, ref)
+    d_aligned = aligned_distances(loc, ref)
     rel = load_relations(relations)
     # Both scored on the same relations: those inside the localized span.
     keep = (rel.t1 >= loc.t[0]) & (rel.t2 <= loc.t[-1]) if len(loc) else rel.t1 < 0
@@ -81,6 +107,8 @@ def score(loc_dir, map_dir, relations):
         "median_m": float(np.median(d)) if len(d) else float("nan"),
         "p95_m": float(np.percentile(d, 95)) if len(d) else float("nan"),
         "max_m": float(np.max(d)) if len(d) else float("nan"),
+        "median_aligned_m": float(np.median(d_aligned)) if len(d_aligned) else float("nan"),
+        "p95_aligned_m": float(np.percentile(d_aligned, 95)) if len(d_aligned) else float("nan"),
         "median_deg": float(np.degrees(np.median(a))) if len(a) else float("nan"),
         "kuemmerle_loc_m": k_loc.get("trans_mean_m", float("nan")),
         "kuemmerle_map_m": k_map.get("trans_mean_m", float("nan")),
@@ -106,10 +134,12 @@ def verdicts(r):
 def format_row(name, r):
     v = verdicts(r)
     mark = lambda k: "" if v[k] else " (!)"  # noqa: E731
-    return ("%-14s localized after %5.2f s%s | median %.4f m%s  p95 %.4f m%s  max %.3f m | "
+    return ("%-14s localized after %5.2f s%s | median %.4f m%s  p95 %.4f m%s  max %.3f m "
+            "(rigidly aligned: median %.4f m, p95 %.4f m) | "
             "Kuemmerle %.4f m vs mapping %.4f m%s (%d relations) | %.0fx real time%s "
             "(wall %.2f s, CPU %.2f s) | lost %d, relocalized %d"
             % (name, r["localized_s"], mark("localized_s"), r["median_m"], mark("median_m"),
-               r["p95_m"], mark("p95_m"), r["max_m"], r["kuemmerle_loc_m"], r["kuemmerle_map_m"],
+               r["p95_m"], mark("p95_m"), r["max_m"], r["median_aligned_m"], r["p95_aligned_m"],
+               r["kuemmerle_loc_m"], r["kuemmerle_map_m"],
                mark("kuemmerle"), r["relations"], r["rtf"], mark("rtf"), r["wall_s"],
                r["cpu_s"] or float("nan"), r["lost"], r["relocalizations"]))

@@ -30,12 +30,10 @@ std::vector<std::string> loadLocalizationParams(const ParamSource& source, NodeP
   std::vector<std::string> errors = loadParams(source, node);
   // The motion model, matcher and temperatures are mapping's; then this table.
   const LocalizerOptions from_slam = localizerOptions(node->slam);
+  // Unless set here, the travel gate is mapping's too.
   const int particles = p->localizer.particles;
-  const double d = p->localizer.minimum_travel_distance, a = p->localizer.minimum_travel_heading;
   p->localizer = from_slam;
   p->localizer.particles = particles;
-  p->localizer.minimum_travel_distance = d;
-  p->localizer.minimum_travel_heading = a;
   visitLocalizationParams(
       *p, [&](const char* name, auto& field, const char* unit, const Limits& limits, const char*) {
         using T = std::decay_t<decltype(field)>;

@@ -43,9 +43,10 @@ void visitLocalizationParams(LocalizationParams& p, F&& f) {
   f("initial_pose_a", p.initial_pose_a, "rad", Limits{-1e6, 1e6}, "start pose yaw");
   f("localization_particles", l.particles, "", closed(1, 1000), "particles of the localizer");
   f("update_min_d", l.minimum_travel_distance, "m", closed(0.0, 10.0),
-    "travel between two particle updates (amcl's name)");
+    "travel between two particle updates (amcl's name; default: mapping's "
+    "minimum_travel_distance)");
   f("update_min_a", l.minimum_travel_heading, "rad", closed(0.0, 10.0),
-    "turn between two particle updates (amcl's name)");
+    "turn between two particle updates (amcl's name; default: mapping's minimum_travel_heading)");
   f("seed_sigma_xy", l.seed_sigma_xy, "m", closed(0.0, 10.0),
     "spread of the particles around a verified or given pose");
   f("seed_sigma_theta", l.seed_sigma_theta, "rad", closed(0.0, 3.2), "the same in heading");
