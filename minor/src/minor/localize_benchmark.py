@@ -15,7 +15,7 @@ import numpy as np
 import yaml
 
 from minor.relations import load_relations, relations_error
-from minor.trajectory import load_csv, nearest_indices, wrap_angle
+from minor.trajectory import Trajectory, load_csv, nearest_indices, wrap_angle
 
 # The figures to reach, and AMCL's, measured with its defaults on ACES.
 BARS = {"localized_s": 10.0, "median_m": 0.03, "p95_m": 0.10, "kuemmerle_extra_m": 0.005,
@@ -28,7 +28,8 @@ def run_offline(offline, args, out_dir):
     os.makedirs(out_dir, exist_ok=True)
     cmd = [offline] + list(args) + ["--out", out_dir, "--quiet"]
     res = subprocess.run(cmd, capture_output=True, text=True, check=False)
-    if res.returncode != 0:
+    # 3: a localization run that never localized; its summary says so.
+    if res.returncode != 0 and not (res.returncode == 3 and "--localize" in args):
         raise RuntimeError("%s failed (%d): %s" % (" ".join(cmd), res.returncode,
                                                    res.stderr[-2000:]))
     with open(os.path.join(out_dir, "summary.yaml")) as f:
@@ -91,7 +92,10 @@ def score(loc_dir, map_dir, relations):
     """The figures of one localization run against its mapping run."""
     with open(os.path.join(loc_dir, "summary.yaml")) as f:
         s = yaml.safe_load(f)
-    loc = load_csv(os.path.join(loc_dir, "trajectory.csv"))
+    try:
+        loc = load_csv(os.path.join(loc_dir, "trajectory.csv"))
+    except Exception:  # no pose at all: a header only
+        loc = Trajectory(np.zeros(0), np.zeros((0, 3)))
     ref = load_csv(os.path.join(map_dir, "trajectory.csv"))
     d, a = pose_errors(loc, ref)
     d_aligned = aligned_distances(loc, ref)
