@@ -212,7 +212,7 @@ bool LocalizationRunner::writeOutputs(const std::string& out_dir, std::string* s
       "wall_time_s: %.3f\ncpu_time_s: %.3f\ndata_duration_s: %.3f\nreal_time_factor: %.1f\n"
       "peak_rss_mb: %.1f\n",
       map_.source.c_str(), c.scans, c.localized, c.rejected, c.no_tf, c.updates,
-      params_.slam.particles, c.localized_at,
+      localizer_ ? localizer_->options().particles : 0, c.localized_at,
       c.localized_at >= 0.0 ? c.localized_at - c.first_stamp : -1.0,
       localizer_ ? localizer_->lostCount() : 0, localizer_ ? localizer_->relocalizations() : 0,
       localizer_ ? localizer_->globalSearches() : 0, c.max_step_xy, c.max_step_theta, wall_time_,
