@@ -52,8 +52,13 @@ struct FixedMapOptions {
   /// Width of the hole dug around each wall cell of an image (m): mapping's
   /// hole_width, so that a foreign map gives the matcher the same slopes.
   double hole_width = 0.3;
-  /// Use `base`.minorgrid beside `base`.yaml when it is there.
-  bool prefer_minorgrid = true;
+  /// Use `base`.minorgrid beside `base`.yaml when it is there. Off by default:
+  /// the .minorgrid is the best particle's own grid, the image is drawn from
+  /// the trajectory after the last loop-closure optimisation, and localizing in
+  /// the image is the closer to the mapping run (ACES: median 0.0137 against
+  /// 0.0170 m, FR079: 0.0115 m against a run the grid lost at a place the
+  /// optimisation had moved).
+  bool prefer_minorgrid = false;
 };
 
 /// Occupancy (-1, 0..100) of one pixel under map_server's rules.

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   minor::FixedMap map;
   minor::FixedMapOptions options;
   options.hole_width = node.slam.map.hole_width;
+  options.prefer_minorgrid = params.use_minorgrid;
   std::string error;
   if (!minor::loadFixedMap(minor::expandHome(params.map), options, &map, &error)) {
     ROS_FATAL("minor: cannot use the map: %s", error.c_str());

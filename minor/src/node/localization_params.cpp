@@ -89,6 +89,8 @@ std::string formatLocalizationParamsMarkdown() {
         std::string value;
         if constexpr (std::is_same_v<T, int>)
           value = text(static_cast<long long>(field));
+        else if constexpr (std::is_same_v<T, bool>)
+          value = field ? "true" : "false";
         else
           value = text(field);
         out << "| `" << name << "` | " << type << " | " << (value == "nan" ? "unset" : value)

@@ -23,6 +23,7 @@ struct LocalizationParams {
   /// While lost, `pose` is still published with this much variance on x and y
   /// (and pi^2 on yaw), so that no consumer takes it for a confident pose.
   double lost_variance = 1e4;  // m^2
+  bool use_minorgrid = false;
 
   LocalizationParams();
   bool hasInitialPose() const {
@@ -37,6 +38,8 @@ void visitLocalizationParams(LocalizationParams& p, F&& f) {
   LocalizerOptions& l = p.localizer;
   f("map", p.map, "", kAny,
     "the map to localize in: a map_server YAML (minor's save or another's)");
+  f("use_minorgrid", p.use_minorgrid, "", kAny,
+    "localize in the .minorgrid beside minor's save instead of its image");
   f("initial_pose_x", p.initial_pose_x, "m", Limits{-1e6, 1e6},
     "start pose x (unset: global search)");
   f("initial_pose_y", p.initial_pose_y, "m", Limits{-1e6, 1e6}, "start pose y");

@@ -95,7 +95,7 @@ TEST(FixedMap, ReadsAForeignMapWithNegateThresholdsAndARotatedOrigin) {
   EXPECT_EQ(map.grid.value(cx, cy), kCellOccupied);
 }
 
-TEST(FixedMap, PrefersTheLosslessGridBesideMinorsSave) {
+TEST(FixedMap, ReadsTheLosslessGridBesideMinorsSaveWhenAsked) {
   TempFolder tmp;
   OccupancyGrid g(0.05);
   *g.mutableCell(3, 4) = 1234;
@@ -105,7 +105,9 @@ TEST(FixedMap, PrefersTheLosslessGridBesideMinorsSave) {
   tmp.write("m.pgm", pgm());
   tmp.write("m.yaml", "image: \"m.pgm\"\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n");
   FixedMap map;
-  ASSERT_TRUE(loadFixedMap(tmp.file("m.yaml"), FixedMapOptions(), &map, &error)) << error;
+  FixedMapOptions raw;
+  raw.prefer_minorgrid = true;
+  ASSERT_TRUE(loadFixedMap(tmp.file("m.yaml"), raw, &map, &error)) << error;
   EXPECT_EQ(map.source, "minorgrid");
   EXPECT_EQ(map.grid.value(3, 4), 1234);
   EXPECT_EQ(map.grid.value(10, 2), 60000);
@@ -117,7 +119,7 @@ TEST(FixedMap, PrefersTheLosslessGridBesideMinorsSave) {
   // A truncated grid is refused, not half-read.
   const auto size = std::filesystem::file_size(tmp.file("m.minorgrid"));
   std::filesystem::resize_file(tmp.file("m.minorgrid"), size / 2);
-  EXPECT_FALSE(loadFixedMap(tmp.file("m.yaml"), FixedMapOptions(), &map, &error));
+  EXPECT_FALSE(loadFixedMap(tmp.file("m.yaml"), raw, &map, &error));
   EXPECT_NE(error.find("truncated"), std::string::npos) << error;
 }
 
