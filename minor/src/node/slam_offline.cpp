@@ -5,12 +5,14 @@
 //   slam_offline --bag FILE [--bag FILE ...] --out DIR [--params FILE.yaml]
 //                [--scan-topic /scan] [--progress | --quiet] [_name:=value ...]
 //                [--load-state FILE [--initial-pose X,Y,YAW]] [--save-state FILE]
+//   slam_offline --bag FILE --out DIR --localize MAP.yaml [--initial-pose X,Y,YAW] ...
 //   slam_offline --print-params | --print-params-markdown | --print-gmapping-markdown
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "gmapping_names.h"
+#include "localization_runner.h"
 #include "minor/atomic_file.h"
 #include "offline_runner.h"
 #include "param_source.h"
@@ -31,15 +33,18 @@ void usage() {
          "  --save-state FILE    write the state to go on from (pose graph, scans, grid,\n"
          "                       parameters) at the end of the run\n"
          "  --load-state FILE    resume a saved state before the first scan\n"
-         "  --initial-pose X,Y,YAW  where the robot stands at the first scan (m, m, rad,\n"
-         "                       map frame); default: where the saved run stopped\n"
+         "  --localize MAP.yaml  localize in a saved map instead of mapping (writes\n"
+         "                       trajectory.csv and summary.yaml)\n"
+         "  --initial-pose X,Y,YAW  where the robot stands at the first scan (m, m, rad, map\n"
+         "                       frame); with --load-state, default: where the saved run\n"
+         "                       stopped; with --localize, default: found by a global search\n"
          "       slam_offline --print-params | --print-params-markdown | "
          "--print-gmapping-markdown\n";
 }
 
 struct Arguments {
   std::vector<std::string> bags;
-  std::string out_dir, params_file, scan_topic = "/scan";
+  std::string out_dir, params_file, scan_topic = "/scan", localize_map;
   std::string save_state, load_state, initial_pose;
   std::vector<std::pair<std::string, std::string>> overrides;
   bool print_params = false, print_markdown = false, print_gmapping = false, help = false;
@@ -77,6 +82,9 @@ bool parseArguments(int argc, char** argv, Arguments* args) {
         return false;
     } else if (a == "--load-state") {
       if (!next("a file", &args->load_state))
+        return false;
+    } else if (a == "--localize") {
+      if (!next("a map YAML file", &args->localize_map))
         return false;
     } else if (a == "--initial-pose") {
       if (!next("X,Y,YAW", &args->initial_pose))
@@ -156,6 +164,16 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (!args.localize_map.empty()) {
+    if (!args.load_state.empty() || !args.save_state.empty()) {
+      std::cerr << "slam_offline: --localize maps nothing: it takes no --load-state or "
+                   "--save-state\n";
+      return 2;
+    }
+    return minor::runOfflineLocalization(params, args.localize_map, args.initial_pose, args.bags,
+                                         args.scan_topic, args.out_dir);
+  }
+
   // Before the first scan: a long bag must not be lost to a folder we cannot write.
   std::string error;
   if (!minor::prepareOutputFolder(args.out_dir, &error)) {
@@ -177,7 +195,9 @@ int main(int argc, char** argv) {
     minor::Pose2D pose;
     if (args.load_state.empty() || !minor::parsePose(args.initial_pose, &pose, &error)) {
       std::cerr << "slam_offline: "
-                << (args.load_state.empty() ? "--initial-pose needs --load-state" : error) << "\n";
+                << (args.load_state.empty() ? "--initial-pose needs --load-state or --localize"
+                                            : error)
+                << "\n";
       return 2;
     }
     initial_pose = pose;

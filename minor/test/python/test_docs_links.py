@@ -20,7 +20,6 @@ README_MAX_LINES = 200
 # of these may point to a missing file, and to no other. The lead empties this list
 # at merge, as those pages arrive (a test fails while a page here exists).
 PENDING_PAGES = {
-    "docs/localization.md",
 }
 
 FENCE = re.compile(r"^\s*(```|~~~)")
