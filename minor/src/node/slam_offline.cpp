@@ -26,6 +26,8 @@ void usage() {
       << "usage: slam_offline --bag FILE [--bag FILE ...] --out DIR [--params FILE.yaml]\n"
          "                    [--scan-topic /scan] [--progress | --quiet] [_name:=value ...]\n"
          "                    [--load-state FILE [--initial-pose X,Y,YAW]] [--save-state FILE]\n"
+         "       slam_offline --bag FILE --out DIR [--params FILE.yaml] --localize MAP.yaml\n"
+         "                    [--initial-pose X,Y,YAW]\n"
          "  --progress  a new progress line every 10 s\n"
          "  --quiet     no progress line\n"
          "  (default: on a terminal one line rewritten every 2 s, else a line every 10 % of\n"
