@@ -59,6 +59,7 @@ add_library(${PROJECT_NAME}_core
   src/core/motion_model.cpp
   src/core/occupancy_grid.cpp
   src/core/particle_filter.cpp
+  src/core/pose_covariance.cpp
   src/core/pose_graph.cpp
   src/core/render_grid.cpp
   src/core/resampler.cpp
@@ -86,6 +87,7 @@ target_link_libraries(benchmark_building ${PROJECT_NAME}_core)
 # --- the ROS shell: message conversion, parameters, the node, the offline runner ---
 add_library(${PROJECT_NAME}_ros
   src/node/amcl_names.cpp
+  src/node/bag_player.cpp
   src/node/gmapping_names.cpp
   src/node/localization_node.cpp
   src/node/localization_params.cpp

@@ -16,6 +16,7 @@
 #include <tf2/exceptions.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include "bag_player.h"
 #include "map_files.h"
 #include "minor/atomic_file.h"
 #include "msg_conversion.h"
@@ -128,67 +129,15 @@ void LocalizationRunner::processScan(const sensor_msgs::LaserScan& scan) {
   trajectory_.push_back({t, u.pose});
 }
 
-bool LocalizationRunner::playBag(const std::string& path, const std::string& scan_topic,
-                                 std::string* error) {
-  rosbag::Bag bag;
-  try {
-    bag.open(path, rosbag::bagmode::Read);
-  } catch (const rosbag::BagException& e) {
-    *error = "cannot read bag " + path + ": " + e.what();
-    return false;
-  }
-  std::set<std::string> topics;
-  {
-    rosbag::View all(bag);
-    for (const rosbag::ConnectionInfo* c : all.getConnections())
-      topics.insert(c->topic);
-  }
-  if (!topics.count(scan_topic) || (!topics.count("/tf") && !topics.count("/tf_static"))) {
-    *error = path + " lacks the expected topics (" + scan_topic + " and /tf or /tf_static)";
-    return false;
-  }
-  std::deque<sensor_msgs::LaserScan::ConstPtr> pending;
-  double latest_tf = -1.0;
-  rosbag::View view(bag, rosbag::TopicQuery({scan_topic, "/tf", "/tf_static"}));
-  for (const rosbag::MessageInstance& m : view) {
-    if (m.getTopic() == "/tf" || m.getTopic() == "/tf_static") {
-      const auto msg = m.instantiate<tf2_msgs::TFMessage>();
-      if (!msg)
-        continue;
-      const bool is_static = m.getTopic() == "/tf_static";
-      for (const auto& tr : msg->transforms) {
-        try {
-          tf_.setTransform(tr, "bag", is_static);
-        } catch (const std::exception&) {
-        }
-        if (!is_static)
-          latest_tf = std::max(latest_tf, tr.header.stamp.toSec());
-      }
-    } else {
-      const auto scan = m.instantiate<sensor_msgs::LaserScan>();
-      if (!scan) {
-        *error = scan_topic + " is not sensor_msgs/LaserScan in " + path;
-        return false;
-      }
-      pending.push_back(scan);
-    }
-    // A scan waits until tf has caught up with its stamp.
-    while (!pending.empty() && pending.front()->header.stamp.toSec() <= latest_tf) {
-      processScan(*pending.front());
-      pending.pop_front();
-    }
-  }
-  for (; !pending.empty(); pending.pop_front())
-    processScan(*pending.front());
-  return true;
-}
-
 bool LocalizationRunner::play(const std::vector<std::string>& bags, const std::string& scan_topic,
                               std::string* error) {
   const auto start = std::chrono::steady_clock::now();
   const double cpu0 = cpuSeconds();
+  BagPlayer player(&tf_);
   for (const std::string& path : bags)
-    if (!playBag(path, scan_topic, error))
+    if (!player.play(
+            path, scan_topic, [this](const sensor_msgs::LaserScan& scan) { processScan(scan); },
+            error))
       return false;
   wall_time_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   cpu_time_ = cpuSeconds() - cpu0;

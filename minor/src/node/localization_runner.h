@@ -47,7 +47,6 @@ class LocalizationRunner {
 
  private:
   void processScan(const sensor_msgs::LaserScan& scan);
-  bool playBag(const std::string& path, const std::string& scan_topic, std::string* error);
 
   NodeParams params_;
   const FixedMap& map_;

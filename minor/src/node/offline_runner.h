@@ -64,8 +64,6 @@ class OfflineRunner {
  private:
   void processScan(const sensor_msgs::LaserScan& scan);
   void showProgress(bool last);
-  bool playBag(const std::string& path, const std::string& scan_topic, std::string* error);
-  void addTransform(const geometry_msgs::TransformStamped& t, bool is_static);
 
   NodeParams params_;
   tf2::BufferCore tf_;
@@ -78,9 +76,6 @@ class OfflineRunner {
   size_t total_scans_ = 0;
   std::vector<std::string> startup_messages_;  // tf misses before the first processed scan
   int progress_tenths_ = 0;                    // the last 10 % step reported (kAuto off a terminal)
-  // The stamps recently inserted per child frame (and whether from /tf_static):
-  // tf2 warns about (and drops) a transform repeated at a stamp it holds.
-  std::map<std::string, std::deque<std::pair<ros::Time, bool>>> recent_stamps_;
   std::chrono::steady_clock::time_point start_, last_progress_;
 };
 
