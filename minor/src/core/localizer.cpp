@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include "minor/pose_covariance.h"
 #include "minor/pose_graph.h"
 #include "minor/resampler.h"
 #include "minor/rng.h"
@@ -158,24 +159,11 @@ Pose2D Localizer::trackBest(const ScanPoints& points, const Pose2D& delta, doubl
 }
 
 std::array<double, 9> Localizer::particleCovariance() const {
-  const std::vector<double> w = weights();
-  double mx = 0, my = 0, sc = 0, ss = 0;
-  for (size_t i = 0; i < w.size(); ++i) {
-    mx += w[i] * particles_[i].pose.x;
-    my += w[i] * particles_[i].pose.y;
-    sc += w[i] * std::cos(particles_[i].pose.theta);
-    ss += w[i] * std::sin(particles_[i].pose.theta);
-  }
-  const double mt = std::atan2(ss, sc);
-  std::array<double, 9> c{};
-  for (size_t i = 0; i < w.size(); ++i) {
-    const double d[3] = {particles_[i].pose.x - mx, particles_[i].pose.y - my,
-                         normalizeAngle(particles_[i].pose.theta - mt)};
-    for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k)
-        c[static_cast<size_t>(r * 3 + k)] += w[i] * d[r] * d[k];
-  }
-  return c;
+  std::vector<Pose2D> poses;
+  poses.reserve(particles_.size());
+  for (const auto& p : particles_)
+    poses.push_back(p.pose);
+  return weightedCovariance(poses, weights());
 }
 
 std::array<double, 9> Localizer::matchCovariance(const ScanPoints& points,

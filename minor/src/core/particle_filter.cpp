@@ -6,6 +6,7 @@
 
 #include "minor/map_update.h"
 #include "minor/motion_model.h"
+#include "minor/pose_covariance.h"
 #include "minor/resampler.h"
 #include "minor/scan_matcher.h"
 
@@ -340,24 +341,11 @@ std::vector<double> ParticleFilter::weights() const {
 }
 
 std::array<double, 9> ParticleFilter::covariance() const {
-  const std::vector<double> w = weights();
-  double mx = 0, my = 0, sc = 0, ss = 0;
-  for (size_t i = 0; i < w.size(); ++i) {
-    mx += w[i] * particles_[i].pose.x;
-    my += w[i] * particles_[i].pose.y;
-    sc += w[i] * std::cos(particles_[i].pose.theta);
-    ss += w[i] * std::sin(particles_[i].pose.theta);
-  }
-  const double mt = std::atan2(ss, sc);
-  std::array<double, 9> c{};
-  for (size_t i = 0; i < w.size(); ++i) {
-    const double d[3] = {particles_[i].pose.x - mx, particles_[i].pose.y - my,
-                         normalizeAngle(particles_[i].pose.theta - mt)};
-    for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k)
-        c[r * 3 + k] += w[i] * d[r] * d[k];
-  }
-  return c;
+  std::vector<Pose2D> poses;
+  poses.reserve(particles_.size());
+  for (const auto& p : particles_)
+    poses.push_back(p.pose);
+  return weightedCovariance(poses, weights());
 }
 
 std::vector<PosedScan> ParticleFilter::bestScans() const {
