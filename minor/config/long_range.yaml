@@ -11,7 +11,7 @@
 # With loop closure on, 8 particles updating every 0.1 m / 0.1 rad beat 12 every
 # 0.2 m on both logs (ACES median 0.0386 -> 0.036 m) inside the speed bar of
 # 1/10 of GMapping's wall time on ACES (9 s on a 2-core machine; 7.8-8.0 s).
-# README, Accuracy, has the scores over eight seeds. Other choices that matter for such lasers, measured: on ACES a 0.1 m hole bent the
+# docs/benchmarks.md has the scores over eight seeds. Other choices that matter for such lasers, measured: on ACES a 0.1 m hole bent the
 # map (2.4 m); on FR079 (with the climb on the fit alone) 30 particles with
 # narrower holes and stronger blending gave 4.6 m and cutting hits at 25 m 7.4 m;
 # a wider travel gate (0.3-0.4 m, 0.3 rad) broke FR079 on every seed (2.8-6.8 m).

@@ -1,4 +1,4 @@
-// Memory and time over a long run in a big building (issue 14): a 400 m x 400 m
+// Memory and time over a long run in a big building: a 400 m x 400 m
 // ring corridor with rooms on both sides, driven once around with a 180-degree,
 // 50 m laser, the core doing what the live node does (the travel gate, the
 // filter, tracking, and a map update every 2 s of data: the render synced with

@@ -1,7 +1,7 @@
 // GMapping's ROS parameters (slam_gmapping's ~names) and what minor has for each,
 // so that a GMapping launch file or YAML pointed at minor is told what to rename
 // instead of being silently ignored. The one table: the unknown-parameter
-// warnings of slam_node and slam_offline and the README's table come from it.
+// warnings of slam_node and slam_offline and the docs' table (docs/migrating.md) come from it.
 #pragma once
 
 #include <string>

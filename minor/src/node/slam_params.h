@@ -1,6 +1,6 @@
 // The node's parameters, declared once: name, field, unit, allowed values and
 // meaning. Loading, checking, printing (`slam_offline --print-params`) and the
-// README table all come from visitParams, so they cannot drift apart.
+// docs' table (docs/ros_api.md) all come from visitParams, so they cannot drift apart.
 #pragma once
 
 #include <cmath>
@@ -214,7 +214,8 @@ RenderOptions renderOptions(const NodeParams& params);
 /// `name: value` lines of the given parameters, as a shipped YAML would hold them.
 std::string formatParams(NodeParams params);
 
-/// The README's parameter table rows: | `~name` | type | default | unit | range | meaning |
+/// The rows of the parameter table in docs/ros_api.md:
+/// | `~name` | type | default | unit | range | meaning |
 std::string formatParamsMarkdown(NodeParams params);
 
 }  // namespace minor

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest for issue 13.7 (see slam_node_bad_params.test): bad parameters.
+"""rostest (see slam_node_bad_params.test): bad parameters.
 
 Before the hardening, a parameter of the wrong type was ignored (the default
 used) and most ranges were not checked: the node started with `particles: ten`,

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest for issue 13.1 (see slam_node_distant_hits.test): distant hits and
+"""rostest (see slam_node_distant_hits.test): distant hits and
 odometry jumps must not grow the map without bound, nor wipe it.
 
 Before the hardening, a hit at 1e5 m (any range under range_max counted) or a

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest for issue 13.5 (see slam_node_no_clock.test): use_sim_time with no /clock.
+"""rostest (see slam_node_no_clock.test): use_sim_time with no /clock.
 
 Before the hardening, every timer of the node ran on ROS time, which stands at 0
 without /clock: no diagnostics, no word of what was wrong. Now a wall timer warns

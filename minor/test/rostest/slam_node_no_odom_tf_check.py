@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest for issue 13.4 (see slam_node_no_odom_tf.test): no odometry tf at all.
+"""rostest (see slam_node_no_odom_tf.test): no odometry tf at all.
 
 Before the hardening, the node took odometry to exist when the odom frame did,
 and its own map->odom made that frame exist: it waited for odom -> base forever

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest for issue 13.3 (see slam_node_odom_gap.test): odometry tf stopping for a
+"""rostest (see slam_node_odom_gap.test): odometry tf stopping for a
 few seconds while scans go on.
 
 Before the hardening, the scans of the gap waited in a tf filter of 20 and those

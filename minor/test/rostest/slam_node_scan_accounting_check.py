@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest for issue 13's "every scan counted" (see slam_node_scan_accounting.test).
+"""rostest: every scan counted (see slam_node_scan_accounting.test).
 
 Before the hardening, scans dropped by the tf filter were counted nowhere, and
 nothing told scans lost before the node. Now /diagnostics has

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest for issue 13.2 (see slam_node_stale_scan.test): a stale scan must not
+"""rostest (see slam_node_stale_scan.test): a stale scan must not
 reset the map.
 
 Before the hardening, any scan stamped more than 1 s before the last processed
