@@ -8,6 +8,12 @@ set -uo pipefail
 bash "$ROOT/tools/setup.sh" || { echo "0 passed, 1 failed"; exit 1; }
 source_ros
 
+# Every test writes under one folder of this run's own, removed at the end: the
+# rostests through MINOR_TEST_TMP, everything else through TMPDIR.
+TEST_TMP=$(mktemp -d "${TMPDIR:-/tmp}/minor_tests.XXXXXX")
+trap 'rm -rf "$TEST_TMP"' EXIT
+export MINOR_TEST_TMP="$TEST_TMP" TMPDIR="$TEST_TMP"
+
 RESULTS="$WS/build/test_results"
 rm -rf "$RESULTS"
 mkdir -p "$RESULTS/minor"
