@@ -185,5 +185,6 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(${t})
   endforeach()
 
-  roslaunch_add_file_check(launch)
+  # Required arguments (bag.launch's bag, localize.launch's map) are given by their users.
+  roslaunch_add_file_check(launch IGNORE_UNSET_ARGS)
 endif()

@@ -251,9 +251,13 @@ void ScanReceiver::release() {
   wait_.update(tf_, dataNow(), ros::WallTime::now().toSec(), &ready);
   waiting_ = wait_.size();
   const size_t dropped = wait_.drops().total() - before.total();
-  // Scans already on their way when the node started predate its tf: normal, said once.
-  const bool startup = wait_.drops().before_tf == before.before_tf + dropped &&
-                       wait_.lastGiveUpStamp() < first_stamp_ + ros::Duration(options_.odom_wait);
+  // Scans already on their way when the node started predate its tf, and those that
+  // came before any scan could be placed (a replay whose static transforms come a
+  // moment after its first scans): normal, said once.
+  const bool in_start_window =
+      wait_.lastGiveUpStamp() < first_stamp_ + ros::Duration(options_.odom_wait);
+  const bool startup =
+      in_start_window && (wait_.drops().before_tf == before.before_tf + dropped || !placed_any_);
   if (dropped > 0 && startup) {
     ROS_INFO_ONCE("minor: %zu scan(s) from before the node heard tf dropped (normal at start)",
                   dropped);
@@ -265,6 +269,7 @@ void ScanReceiver::release() {
   }
   if (ready.empty())
     return;
+  placed_any_ = true;
   for (const Scan& scan : ready) {
     ready_.push_back(scan);
     if (ready_.size() > options_.queue_size) {

@@ -112,6 +112,7 @@ class ScanReceiver {
   bool have_seq_ = false;      // GUARDED_BY(mutex_)
   ros::Time newest_stamp_;     // GUARDED_BY(mutex_): the data's clock
   ros::Time first_stamp_;      // GUARDED_BY(mutex_)
+  bool placed_any_ = false;    // GUARDED_BY(mutex_): a scan has left the tf wait
   bool odom_decided_ = false;  // GUARDED_BY(mutex_)
   bool odom_seen_ = false;     // GUARDED_BY(mutex_)
   bool base_checked_ = false;  // GUARDED_BY(mutex_)
