@@ -116,32 +116,20 @@ bool parseArguments(int argc, char** argv, Arguments* args) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  Arguments args;
-  if (!parseArguments(argc, argv, &args)) {
-    usage();
-    return 2;
-  }
-  if (args.help) {
-    usage();
-    return 0;
-  }
-  if (args.print_gmapping) {
-    std::cout << minor::formatGmappingMarkdown();
-    return 0;
-  }
+// The run's parameters: defaults, --params, then _name:=value. False (after
+// saying why) on a name we do not know or a value out of range.
+bool readParams(const Arguments& args, minor::NodeParams* params) {
   minor::MapParamSource source;
   if (!args.params_file.empty()) {
     std::string err;
     if (!source.loadYaml(args.params_file, &err)) {
       std::cerr << "slam_offline: " << err << "\n";
-      return 2;
+      return false;
     }
   }
   for (const auto& kv : args.overrides)
     source.set(kv.first, kv.second);
-  minor::NodeParams params;
-  const std::vector<std::string> errors = minor::loadParams(source, &params);
+  const std::vector<std::string> errors = minor::loadParams(source, params);
   // Every name given must be a parameter we know: typos should not pass silently.
   const std::vector<std::string> unknown = minor::unknownParams(source);
   for (const std::string& name : unknown) {
@@ -152,30 +140,55 @@ int main(int argc, char** argv) {
   for (const std::string& e : errors)
     std::cerr << "slam_offline: bad parameter " << e << "\n";
   if (!unknown.empty() || !errors.empty())
-    return 2;
-  if (args.print_params) {
-    std::cout << minor::formatParams(params);
-    return 0;
-  }
-  if (args.print_markdown) {
-    std::cout << minor::formatParamsMarkdown(params);
-    return 0;
-  }
-  if (args.bags.empty() || args.out_dir.empty()) {
-    usage();
-    return 2;
-  }
+    return false;
+  return true;
+}
 
-  if (!args.localize_map.empty()) {
-    if (!args.load_state.empty() || !args.save_state.empty()) {
-      std::cerr << "slam_offline: --localize maps nothing: it takes no --load-state or "
-                   "--save-state\n";
-      return 2;
-    }
-    return minor::runOfflineLocalization(params, args.localize_map, args.initial_pose, args.bags,
-                                         args.scan_topic, args.out_dir);
+// Maps the bags (resuming a saved state first when asked) and writes what
+// mapping gives; the process's exit code.
+// After the bags: the outputs, the state to go on from, and what the user should
+// know about the run; the process's exit code.
+int finishMapping(const Arguments& args, minor::OfflineRunner& runner,
+                  const minor::ResumeSource& resume, minor::Mapper* mapper) {
+  std::string error;
+  const minor::ScanProcessor* processor = runner.processor();
+  if (!processor || processor->filter().scanCount() == 0) {
+    const minor::ScanCounts c = processor ? processor->counts() : minor::ScanCounts();
+    std::cerr << "slam_offline: no scan could be processed (" << runner.counts().scans << " read, "
+              << c.no_tf << " without tf, " << c.rejected << " rejected)\n";
+    return 3;
   }
+  std::string summary;
+  if (!runner.writeOutputs(args.out_dir, &summary, &error)) {
+    std::cerr << "slam_offline: " << error << "\n";
+    return 4;
+  }
+  std::cout << summary;
+  if (!args.load_state.empty())
+    std::cerr << "slam_offline: "
+              << minor::describeResume(minor::describeSource(resume),
+                                       processor->mapper().resumeReport())
+              << "\n";
+  if (!args.save_state.empty()) {
+    std::string message;
+    const bool saved =
+        mapper && minor::writeState(mapper->captureState(), args.save_state, &message);
+    std::cerr << "slam_offline: " << message << "\n";
+    if (!saved)
+      return 4;
+  }
+  // Say when the map may be wrong: closures that the optimised graph could not
+  // agree with were disabled (two places taken for one, or odometry that failed).
+  const minor::LoopStats loop = processor->mapper().loopStats();
+  if (loop.disagree)
+    std::cerr << "slam_offline: warning: " << loop.rejected_residual
+              << " loop closure(s) disagreed with the rest of the graph and were dropped "
+                 "(largest residual after optimisation "
+              << loop.max_residual << " sigma): check the map before trusting it\n";
+  return 0;
+}
 
+int runMapping(const Arguments& args, const minor::NodeParams& params) {
   // Before the first scan: a long bag must not be lost to a folder we cannot write.
   std::string error;
   if (!minor::prepareOutputFolder(args.out_dir, &error)) {
@@ -225,39 +238,48 @@ int main(int argc, char** argv) {
     std::cerr << "slam_offline: " << error << "\n";
     return 2;
   }
-  const minor::ScanProcessor* processor = runner.processor();
-  if (!processor || processor->filter().scanCount() == 0) {
-    const minor::ScanCounts c = processor ? processor->counts() : minor::ScanCounts();
-    std::cerr << "slam_offline: no scan could be processed (" << runner.counts().scans << " read, "
-              << c.no_tf << " without tf, " << c.rejected << " rejected)\n";
-    return 3;
+  return finishMapping(args, runner, resume, mapper);
+}
+
+int main(int argc, char** argv) {
+  Arguments args;
+  if (!parseArguments(argc, argv, &args)) {
+    usage();
+    return 2;
   }
-  std::string summary;
-  if (!runner.writeOutputs(args.out_dir, &summary, &error)) {
-    std::cerr << "slam_offline: " << error << "\n";
-    return 4;
+  if (args.help) {
+    usage();
+    return 0;
   }
-  std::cout << summary;
-  if (!args.load_state.empty())
-    std::cerr << "slam_offline: "
-              << minor::describeResume(minor::describeSource(resume),
-                                       processor->mapper().resumeReport())
-              << "\n";
-  if (!args.save_state.empty()) {
-    std::string message;
-    const bool saved =
-        mapper && minor::writeState(mapper->captureState(), args.save_state, &message);
-    std::cerr << "slam_offline: " << message << "\n";
-    if (!saved)
-      return 4;
+  if (args.print_gmapping) {
+    std::cout << minor::formatGmappingMarkdown();
+    return 0;
   }
-  // Say when the map may be wrong: closures that the optimised graph could not
-  // agree with were disabled (two places taken for one, or odometry that failed).
-  const minor::LoopStats loop = processor->mapper().loopStats();
-  if (loop.disagree)
-    std::cerr << "slam_offline: warning: " << loop.rejected_residual
-              << " loop closure(s) disagreed with the rest of the graph and were dropped "
-                 "(largest residual after optimisation "
-              << loop.max_residual << " sigma): check the map before trusting it\n";
-  return 0;
+  minor::NodeParams params;
+  if (!readParams(args, &params))
+    return 2;
+  if (args.print_params) {
+    std::cout << minor::formatParams(params);
+    return 0;
+  }
+  if (args.print_markdown) {
+    std::cout << minor::formatParamsMarkdown(params);
+    return 0;
+  }
+  if (args.bags.empty() || args.out_dir.empty()) {
+    usage();
+    return 2;
+  }
+
+  if (!args.localize_map.empty()) {
+    if (!args.load_state.empty() || !args.save_state.empty()) {
+      std::cerr << "slam_offline: --localize maps nothing: it takes no --load-state or "
+                   "--save-state\n";
+      return 2;
+    }
+    return minor::runOfflineLocalization(params, args.localize_map, args.initial_pose, args.bags,
+                                         args.scan_topic, args.out_dir);
+  }
+
+  return runMapping(args, params);
 }
