@@ -119,7 +119,7 @@ class LocalizationNodeHouse(unittest.TestCase):
         cls.teleport = rospy.Publisher("/sim/teleport", Pose2D, queue_size=1, latch=True)
         cls.initialpose = rospy.Publisher("initialpose", PoseWithCovarianceStamped,
                                           queue_size=1, latch=True)
-        cls.max_sim = float(g("~max_sim_time", 600.0))   # sim s: the whole drive
+        cls.max_sim = float(g("~max_sim_time", 240.0))   # sim s: the whole drive
         cls.r = {}
         try:
             cls.run_drive(g)
