@@ -3,6 +3,7 @@
 
 #include "minor/pose2d.h"
 #include "minor/rng.h"
+#include "minor/scan_matcher.h"
 
 namespace minor {
 
@@ -21,5 +22,11 @@ struct MotionNoise {
 /// to `pose`, perturbed by noise drawn from `rng`. Motion below a few micrometres
 /// or microradians adds no noise, so a robot at rest stays put.
 Pose2D sampleMotion(const Pose2D& pose, const Pose2D& delta, const MotionNoise& noise, Rng* rng);
+
+/// What a match may assume before it looks at the scan: the motion `delta`
+/// predicted to end at `predicted`, spread by three sigmas of `noise`, never
+/// narrower than `min_xy` (m) and `min_theta` (rad).
+MatchPrior motionPrior(const MotionNoise& noise, const Pose2D& predicted, const Pose2D& delta,
+                       double min_xy, double min_theta);
 
 }  // namespace minor

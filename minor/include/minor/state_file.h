@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <string>
 
+#include "minor/crc32.h"
+
 namespace minor {
 
 constexpr char kStateMagic[] = "MINORSTATE";
@@ -23,9 +25,6 @@ constexpr size_t kStateHeaderSize = kStateMagicSize + 4 + 8;
 /// Bumped whenever the payload's layout or meaning changes; a file of another
 /// version is refused, never guessed at.
 constexpr uint32_t kStateFormatVersion = 1;
-
-/// CRC-32 of `n` bytes, continuing from `crc` (0 to start).
-uint32_t crc32(const void* data, size_t n, uint32_t crc = 0);
 
 /// The whole file's bytes for `payload`.
 std::string wrapStatePayload(const std::string& payload);

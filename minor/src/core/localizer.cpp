@@ -82,15 +82,8 @@ void Localizer::startGlobalLocalization() {
 }
 
 MatchPrior Localizer::motionPrior(const Pose2D& predicted, const Pose2D& delta) const {
-  const double t = travel(delta), r = std::abs(delta.theta);
-  const MotionNoise& a = options_.motion;
-  MatchPrior prior;
-  prior.mean = predicted;
-  prior.sigma_xy = std::max(options_.prior_min_xy,
-                            3.0 * std::sqrt(a.trans_from_trans * t * t + a.trans_from_rot * r * r));
-  prior.sigma_theta = std::max(options_.prior_min_theta,
-                               3.0 * std::sqrt(a.rot_from_rot * r * r + a.rot_from_trans * t * t));
-  return prior;
+  return minor::motionPrior(options_.motion, predicted, delta, options_.prior_min_xy,
+                            options_.prior_min_theta);
 }
 
 void Localizer::seed(const Pose2D& pose, double sigma_xy, double sigma_theta, uint64_t salt) {

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "minor/atomic_file.h"
+#include "minor/crc32.h"
 
 namespace minor {
 
@@ -74,23 +75,6 @@ std::string baseName(const std::string& path) {
 }
 
 // --- a minimal PNG writer: zlib "stored" blocks need no compressor library ---
-uint32_t crc32(const uint8_t* data, size_t n, uint32_t crc = 0) {
-  static std::array<uint32_t, 256> table = [] {
-    std::array<uint32_t, 256> t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k)
-        c = (c & 1) ? 0xEDB88320U ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  crc = ~crc;
-  for (size_t i = 0; i < n; ++i)
-    crc = table[(crc ^ data[i]) & 0xFF] ^ (crc >> 8);
-  return ~crc;
-}
-
 void put32(std::vector<uint8_t>* v, uint32_t x) {
   for (int s = 24; s >= 0; s -= 8)
     v->push_back(static_cast<uint8_t>(x >> s));

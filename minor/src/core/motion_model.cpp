@@ -1,5 +1,7 @@
 #include "minor/motion_model.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace minor {
@@ -28,6 +30,18 @@ Pose2D sampleMotion(const Pose2D& pose, const Pose2D& delta, const MotionNoise& 
   const Pose2D noisy(n_trans * std::cos(n_rot1), n_trans * std::sin(n_rot1),
                      normalizeAngle(n_rot1 + n_rot2));
   return pose.compose(noisy);
+}
+
+MatchPrior motionPrior(const MotionNoise& noise, const Pose2D& predicted, const Pose2D& delta,
+                       double min_xy, double min_theta) {
+  const double t = std::hypot(delta.x, delta.y), r = std::abs(delta.theta);
+  MatchPrior prior;
+  prior.mean = predicted;
+  prior.sigma_xy = std::max(
+      min_xy, 3.0 * std::sqrt(noise.trans_from_trans * t * t + noise.trans_from_rot * r * r));
+  prior.sigma_theta = std::max(
+      min_theta, 3.0 * std::sqrt(noise.rot_from_rot * r * r + noise.rot_from_trans * t * t));
+  return prior;
 }
 
 }  // namespace minor

@@ -55,15 +55,8 @@ void ParticleFilter::reset() {
 }
 
 MatchPrior ParticleFilter::motionPrior(const Pose2D& predicted, const Pose2D& delta) const {
-  const double t = std::hypot(delta.x, delta.y), r = std::abs(delta.theta);
-  const MotionNoise& a = options_.motion;
-  MatchPrior prior;
-  prior.mean = predicted;
-  prior.sigma_xy = std::max(options_.prior_min_xy,
-                            3.0 * std::sqrt(a.trans_from_trans * t * t + a.trans_from_rot * r * r));
-  prior.sigma_theta = std::max(options_.prior_min_theta,
-                               3.0 * std::sqrt(a.rot_from_rot * r * r + a.rot_from_trans * t * t));
-  return prior;
+  return minor::motionPrior(options_.motion, predicted, delta, options_.prior_min_xy,
+                            options_.prior_min_theta);
 }
 
 UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,

@@ -24,11 +24,6 @@ std::string payload() {
 
 }  // namespace
 
-TEST(StateFile, Crc32IsTheStandardOne) {
-  // The check value of CRC-32/ISO-HDLC.
-  EXPECT_EQ(crc32("123456789", 9), 0xCBF43926U);
-}
-
 TEST(StateFile, APayloadRoundTrips) {
   std::string out, error;
   ASSERT_TRUE(unwrapStatePayload(wrapStatePayload(payload()), "f", &out, &error)) << error;
