@@ -100,6 +100,7 @@ add_library(${PROJECT_NAME}_ros
   src/node/offline_runner.cpp
   src/node/param_source.cpp
   src/node/particle_publisher.cpp
+  src/node/queue_thread.cpp
   src/node/scan_processor.cpp
   src/node/scan_receiver.cpp
   src/node/slam_node.cpp

@@ -28,8 +28,7 @@ MapPublisher::MapPublisher(ros::NodeHandle nh, ros::NodeHandle pnh, const Option
   save_srv_ = pnh.advertiseService("save_map", &MapPublisher::saveMapService, this);
   save_trajectory_srv_ =
       pnh.advertiseService("save_trajectory", &MapPublisher::saveTrajectoryService, this);
-  spinner_ = std::make_unique<ros::AsyncSpinner>(1, &queue_);
-  spinner_->start();
+  queue_thread_ = std::make_unique<QueueThread>(&queue_);
 }
 
 MapPublisher::~MapPublisher() {
@@ -37,7 +36,7 @@ MapPublisher::~MapPublisher() {
 }
 
 void MapPublisher::stop() {
-  spinner_->stop();
+  queue_thread_->stop();
 }
 
 MapUpdateStats MapPublisher::stats() {

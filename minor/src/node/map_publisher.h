@@ -4,7 +4,7 @@
 // subscribes; a subscriber arriving after a change gets it at once (it is
 // latched too, so one arriving later still gets the last one sent).
 //
-// Threads: everything runs on the publisher's own callback queue and spinner
+// Threads: everything runs on the publisher's own callback queue and QueueThread
 // (the render thread), but markChanged() and stats(), which any thread may call,
 // and saveAll(), for the owner once stop() has returned. The render thread alone
 // touches renderer_ and the *_dirty_ flags.
@@ -25,6 +25,7 @@
 #include "minor/loop_closer.h"
 #include "minor/map_renderer.h"
 #include "minor/particle_filter.h"
+#include "queue_thread.h"
 
 namespace minor {
 
@@ -93,7 +94,7 @@ class MapPublisher {
   Options options_;
   MapSource& source_;
   ros::CallbackQueue queue_;
-  std::unique_ptr<ros::AsyncSpinner> spinner_;
+  std::unique_ptr<QueueThread> queue_thread_;
   ros::Publisher map_pub_, metadata_pub_, trajectory_pub_, graph_pub_;
   ros::ServiceServer dynamic_map_srv_, save_srv_, save_trajectory_srv_;
   ros::WallTimer timer_;

@@ -62,8 +62,7 @@ ScanReceiver::ScanReceiver(ros::NodeHandle nh, tf2_ros::Buffer& tf, const Option
                                               [this](const Scan& scan) { onScan(scan); });
   timer_ = nh.createWallTimer(ros::WallDuration(kTimerPeriod), &ScanReceiver::onTimer, this);
   tf_changed_ = tf_._addTransformsChangedListener([this] { onTfChanged(); });
-  spinner_ = std::make_unique<ros::AsyncSpinner>(1, &queue_);
-  spinner_->start();
+  queue_thread_ = std::make_unique<QueueThread>(&queue_);
 }
 
 ScanReceiver::~ScanReceiver() {
@@ -72,7 +71,7 @@ ScanReceiver::~ScanReceiver() {
 
 void ScanReceiver::stop() {
   tf_._removeTransformsChangedListener(tf_changed_);
-  spinner_->stop();
+  queue_thread_->stop();
   listener_.reset();
   queue_.removeByID(reinterpret_cast<uint64_t>(this));
   {

@@ -6,7 +6,7 @@
 // Threads: the scan subscriber, tf's (the receiver owns the TransformListener
 // that fills the buffer, so that a tf message and the re-check it causes run on
 // one thread, not two woken in turn), the re-checks and the fallback timer all
-// run on the receiver's own callback queue and spinner (the receive thread).
+// run on the receiver's own callback queue and QueueThread (the receive thread).
 // next() is the consumer's;
 // counts(), baseFrame(), setPaused() and clearReady() may be called from any
 // thread. Everything below mutex_ is guarded by it.
@@ -26,6 +26,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include "queue_thread.h"
 #include "tf_wait_queue.h"
 
 namespace minor {
@@ -94,7 +95,7 @@ class ScanReceiver {
   BaseFrameCallback on_base_frame_;
   ros::CallbackQueue queue_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;
-  std::unique_ptr<ros::AsyncSpinner> spinner_;
+  std::unique_ptr<QueueThread> queue_thread_;
   ros::Subscriber sub_;
   ros::WallTimer timer_;
   boost::signals2::connection tf_changed_;

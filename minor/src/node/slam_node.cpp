@@ -29,8 +29,6 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
   reset_srv_ = pnh_.advertiseService("reset", &SlamNode::resetService, this);
   pause_srv_ = pnh_.advertiseService("pause", &SlamNode::pauseService, this);
   save_state_srv_ = pnh_.advertiseService("save_state", &SlamNode::saveStateService, this);
-  tf_timer_ = nh_.createWallTimer(ros::WallDuration(params_.transform_publish_period),
-                                  &SlamNode::publishTransform, this);
   // Wall time: diagnostics and the clock watchdog must run when /clock does not.
   wall_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &SlamNode::onWallTick, this);
   start_wall_ = ros::WallTime::now();
@@ -62,6 +60,9 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
                                                processor_.setBaseFrame(base);
                                              });
   worker_ = std::thread([this] { processLoop(); });
+  // Last: it reads receiver_.
+  tf_thread_ = std::make_unique<PeriodicThread>(params_.transform_publish_period,
+                                                [this] { publishTransform(); });
   ROS_INFO("minor: PF-TinySLAM with %d particles, %.3f m cells; frames %s -> %s -> %s%s",
            params_.slam.particles, params_.slam.resolution, params_.map_frame.c_str(),
            params_.odom_frame.c_str(), params_.base_frame.c_str(),
@@ -69,6 +70,7 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
 }
 
 SlamNode::~SlamNode() {
+  tf_thread_->stop();
   receiver_->stop();
   if (worker_.joinable())
     worker_.join();
@@ -201,7 +203,7 @@ bool SlamNode::saveStateService(std_srvs::Trigger::Request&, std_srvs::Trigger::
   return true;
 }
 
-void SlamNode::publishTransform(const ros::WallTimerEvent&) {
+void SlamNode::publishTransform() {
   geometry_msgs::TransformStamped t;
   bool with_odom;
   {

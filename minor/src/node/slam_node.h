@@ -2,10 +2,10 @@
 // each: the ScanReceiver (subscription, drops by cause, the tf wait) hands
 // placed scans to the processing thread here, which runs the ScanProcessor and
 // the ParticlePublisher; the MapPublisher draws, publishes and saves the map on
-// its own thread; the main queue publishes map->odom and the NodeDiagnostics,
-// and answers ~reset and ~pause. Locks: state_mutex_ before pose_mutex_; the
-// receiver's base-frame callback takes state_mutex_ under the receiver's lock,
-// and nothing holding state_mutex_ calls into the receiver.
+// its own thread; a PeriodicThread publishes map->odom; the main queue runs the
+// NodeDiagnostics and answers ~reset and ~pause. Locks: state_mutex_ before
+// pose_mutex_; the receiver's base-frame callback takes state_mutex_ under the
+// receiver's lock, and nothing holding state_mutex_ calls into the receiver.
 #pragma once
 
 #include <memory>
@@ -24,6 +24,7 @@
 #include "map_publisher.h"
 #include "node_diagnostics.h"
 #include "particle_publisher.h"
+#include "queue_thread.h"
 #include "scan_processor.h"
 #include "scan_receiver.h"
 #include "slam_state_io.h"
@@ -51,7 +52,7 @@ class SlamNode : private MapSource {
   bool mapToSave(OccupancyGrid* grid, std::string* message) override;
   std::vector<StampedPose> trajectoryToSave() override;
   // Main thread.
-  void publishTransform(const ros::WallTimerEvent&);
+  void publishTransform();  // tf thread
   void onWallTick(const ros::WallTimerEvent&);
   bool resetService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
   bool pauseService(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
@@ -82,9 +83,9 @@ class SlamNode : private MapSource {
 
   std::unique_ptr<ParticlePublisher> particle_publisher_;  // processing thread
   ros::ServiceServer reset_srv_, pause_srv_, save_state_srv_;
-  // Wall timers all: on simulated time roscpp polls its ROS-time timers every
+  // Wall time all: on simulated time roscpp polls its ROS-time timers every
   // millisecond, which cost more CPU than the filter on a bag played at -r 2.
-  ros::WallTimer tf_timer_, wall_timer_;
+  ros::WallTimer wall_timer_;
   ros::WallTime start_wall_, warned_no_clock_;  // main thread
   ros::Time last_now_;                          // main thread
 
@@ -93,6 +94,7 @@ class SlamNode : private MapSource {
   std::unique_ptr<ScanReceiver> receiver_;
   std::unique_ptr<NodeDiagnostics> diagnostics_;
   std::thread worker_;
+  std::unique_ptr<PeriodicThread> tf_thread_;  // map->odom every transform_publish_period
 };
 
 }  // namespace minor

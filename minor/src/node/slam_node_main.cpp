@@ -8,6 +8,7 @@
 
 #include "gmapping_names.h"
 #include "map_files.h"
+#include "queue_thread.h"
 #include "slam_node.h"
 
 int main(int argc, char** argv) {
@@ -49,6 +50,6 @@ int main(int argc, char** argv) {
     }
   }
   minor::SlamNode node(nh, pnh, params, resume.get());
-  ros::spin();
+  minor::spinGlobalQueue();
   return 0;
 }
