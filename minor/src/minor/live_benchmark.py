@@ -72,6 +72,68 @@ def cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
+def rss_mb(pid):
+    """Resident memory of a process in MB (/proc/<pid>/status), or None once it has gone."""
+    try:
+        with open("/proc/%d/status" % pid) as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        return None
+    return None
+
+
+class ResourceSampler:
+    """Samples a process's resident memory and the node's processing time every
+    `period` s of wall time on a thread of its own, so that a long run shows its
+    curve (does memory keep growing once the place is mapped?)."""
+
+    def __init__(self, pid, diagnostics, period=5.0):
+        self.pid, self.diag, self.period = pid, diagnostics, period
+        self.samples = []  # (wall time, RSS MB, processing time p50 s or nan)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def _run(self):
+        while not self._stop.is_set():
+            mb = rss_mb(self.pid)
+            if mb is not None:
+                d, _ = self.diag.get()
+                p50 = (d or {}).get("processing time p50 (s)", float("nan"))
+                self.samples.append((time.time(), mb, p50 if isinstance(p50, float)
+                                     else float("nan")))
+            self._stop.wait(self.period)
+
+    def stop(self):
+        self._stop.set()
+        self._thread.join()
+        return list(self.samples)
+
+
+def resource_curve(samples, start, wall, rate, stages=10):
+    """The sampled curve at every 1/stages of a play that began at wall time `start`
+    and lasted `wall` s: rows of (share, hours of data, RSS MB, processing p50 s), the
+    last sample at or before each point; and the memory growth over the play's last half
+    in MB per hour of data (a least-squares slope), or nan without enough samples."""
+    rows = []
+    for i in range(1, stages + 1):
+        t = start + wall * i / stages
+        before = [x for x in samples if x[0] <= t]
+        if before:
+            w, mb, p50 = before[-1]
+            rows.append((i / stages, (w - start) * rate / 3600.0, mb, p50))
+    half = [((w - start) * rate / 3600.0, mb) for w, mb, _ in samples
+            if start + wall / 2 <= w <= start + wall]
+    slope = float("nan")
+    if len(half) >= 3 and half[-1][0] > half[0][0]:
+        h = np.array([x for x, _ in half])
+        m = np.array([y for _, y in half])
+        slope = float(np.polyfit(h, m, 1)[0])
+    return rows, slope
+
+
 def children_cpu():
     ru = resource.getrusage(resource.RUSAGE_CHILDREN)
     return ru.ru_utime + ru.ru_stime
@@ -314,6 +376,7 @@ class LiveRun:
             node = subprocess.Popen([self.node_bin, "__name:=" + NODE_NAME], env=self.master.env,
                                     stdout=self.node_log, stderr=subprocess.STDOUT)
             self._wait_for_node(node)
+            sampler = ResourceSampler(node.pid, self.diag)
             start = time.time()
             play = subprocess.Popen(
                 ["rosbag", "play", "--clock", "-q", "-d", "1", "-r", str(self.rate), self.bag,
@@ -351,13 +414,14 @@ class LiveRun:
             cpu = cpu_seconds(node.pid)
             latest, maxima = self.diag.get()
             profile = self.diag.map_update_profile(start, play_wall)
+            curve = resource_curve(sampler.stop(), start, play_wall, self.rate)
         finally:
             stop(play)
             stop(node)
             self.node_log.close()
             play_log.close()
         return {"cpu": cpu, "diagnostics": latest, "maxima": maxima, "play_wall": play_wall,
-                "map_update_profile": profile,
+                "map_update_profile": profile, "resource_curve": curve,
                 "trajectory": os.path.join(self.out_dir, "map_trajectory.csv"),
                 "messages": [traj_message, map_message]}
 
@@ -445,6 +509,13 @@ def format_report(name, rate, live, live_scores, offline, comparison):
         lines.append("  map update time over the play (s, median of the last update's time)  "
                      "at 10 %% %.4f, at 50 %% %.4f, at 100 %% %.4f (100 %% / 10 %%: %.2f)"
                      % (tuple(prof) + (prof[2] / prof[0] if prof[0] > 0 else float("nan"),)))
+    curve = live.get("resource_curve")
+    if curve and curve[0]:
+        rows, slope = curve
+        lines.append("  memory and processing over the play (h of data: RSS MB, processing "
+                     "p50 ms)  " + ", ".join("%.2f h: %.0f MB, %.2f ms" % (h, mb, p50 * 1e3)
+                                            for _, h, mb, p50 in rows))
+        lines.append("  memory growth over the last half  %+.1f MB per hour of data" % slope)
     ratio = live["cpu"] / offline["cpu"] if offline["cpu"] > 0 else float("nan")
     lines.append("  CPU              live node %.1f s, slam_offline %.1f s, ratio %.2f"
                  % (live["cpu"], offline["cpu"], ratio))

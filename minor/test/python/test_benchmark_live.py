@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from minor.binaries import find_slam_node
-from minor.live_benchmark import compare_trajectories
+from minor.live_benchmark import compare_trajectories, resource_curve
 from minor.trajectory import Trajectory, se2_relative
 from offline_tool import SLAM_OFFLINE
 
@@ -36,6 +36,26 @@ def test_compare_finds_the_first_difference_and_missing_scans():
     assert c["first_difference"]["t"] == 3.0 and c["first_difference"]["index"] == 2
     assert math.isclose(c["first_difference"]["xy"], 0.01, abs_tol=1e-9)
     assert math.isclose(c["max_xy"], 0.5)
+
+
+def test_resource_curve_reads_the_samples_at_each_tenth_and_the_slope_of_the_last_half():
+    # 100 s of wall time at -r 36 is 1 h of data. Memory grows 10 MB per wall second
+    # in the first half, then 0.5 MB per wall second (36 s of data): 50 MB per hour.
+    start, wall, rate = 1000.0, 100.0, 36.0
+    samples = []
+    for k in range(0, 101, 2):
+        mb = 100.0 + 10.0 * min(k, 50) + 0.5 * max(k - 50, 0)
+        samples.append((start + k, mb, 0.002))
+    rows, slope = resource_curve(samples, start, wall, rate)
+    assert len(rows) == 10
+    share, hours, mb, p50 = rows[4]  # at 50 %
+    assert share == pytest.approx(0.5) and hours == pytest.approx(0.5)
+    assert mb == pytest.approx(600.0) and p50 == pytest.approx(0.002)
+    assert rows[-1][2] == pytest.approx(625.0)
+    assert slope == pytest.approx(50.0)
+    # Too few samples: no slope, and points before the first sample are left out.
+    rows, slope = resource_curve([(start + 95.0, 200.0, 0.001)], start, wall, rate)
+    assert len(rows) == 1 and math.isnan(slope)
 
 
 def test_missing_relations_is_a_clear_error(tmp_path):
@@ -77,6 +97,7 @@ def test_benchmark_live_on_a_tiny_bag(tmp_path):
     # main one, and the scan counts must still be read from the main one.
     for label in ("live error", "offline error", "difference", "drops by cause",
                   "stamp-to-tf latency", "map update time", "map update time over the play",
+                  "memory and processing over the play", "memory growth over the last half",
                   "CPU", "trajectories"):
         assert label in text, "no '%s' line:\n%s" % (label, text)
     assert "base frame base_footprint" in text   # the scan frame's parent in the bag
