@@ -1,29 +1,17 @@
 #include "localization_params.h"
 
-#include <cstdio>
 #include <set>
 #include <sstream>
-#include <type_traits>
 
 namespace minor {
 
-LocalizationParams::LocalizationParams() = default;
-
-namespace {
-
-std::string text(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%g", v);
-  return buf;
+// The localizer's motion model, matcher, temperatures and travel gate default to
+// mapping's defaults, as loadLocalizationParams derives them from mapping's values.
+LocalizationParams::LocalizationParams() {
+  const int particles = localizer.particles;
+  localizer = localizerOptions(NodeParams().slam);
+  localizer.particles = particles;
 }
-std::string text(long long v) {
-  return std::to_string(v);
-}
-std::string text(const std::string& v) {
-  return v.empty() ? "\"\"" : v;
-}
-
-}  // namespace
 
 std::vector<std::string> loadLocalizationParams(const ParamSource& source, NodeParams* node,
                                                 LocalizationParams* p) {
@@ -36,22 +24,7 @@ std::vector<std::string> loadLocalizationParams(const ParamSource& source, NodeP
   p->localizer.particles = particles;
   visitLocalizationParams(
       *p, [&](const char* name, auto& field, const char* unit, const Limits& limits, const char*) {
-        using T = std::decay_t<decltype(field)>;
-        using Read = std::conditional_t<std::is_same_v<T, int>, long long, T>;
-        Read value = field;
-        const std::string err = source.read(name, &value);
-        if (!err.empty()) {
-          errors.push_back(err);
-          return;
-        }
-        if constexpr (!std::is_same_v<T, std::string> && !std::is_same_v<T, bool>) {
-          if (value == value && !limits.admits(static_cast<double>(value))) {
-            errors.push_back(std::string(name) + ": " + text(value) + (*unit ? " " : "") + unit +
-                             " is outside " + limits.text());
-            return;
-          }
-        }
-        field = static_cast<T>(value);
+        readDeclaredParam(source, name, field, unit, limits, &errors);
       });
   if (p->map.empty())
     errors.push_back("map: no map given (the map's YAML file, e.g. map:=/path/map.yaml)");
@@ -77,25 +50,10 @@ std::vector<std::string> unknownLocalizationParams(const ParamSource& source) {
 
 std::string formatLocalizationParamsMarkdown() {
   std::ostringstream out;
-  out << "| name | type | default | unit | meaning |\n|---|---|---|---|---|\n";
   LocalizationParams p;
   visitLocalizationParams(
-      p, [&](const char* name, auto& field, const char* unit, const Limits&, const char* meaning) {
-        using T = std::decay_t<decltype(field)>;
-        const char* type = std::is_same_v<T, std::string> ? "string"
-                           : std::is_same_v<T, bool>      ? "bool"
-                           : std::is_same_v<T, int>       ? "int"
-                                                          : "double";
-        std::string value;
-        if constexpr (std::is_same_v<T, int>)
-          value = text(static_cast<long long>(field));
-        else if constexpr (std::is_same_v<T, bool>)
-          value = field ? "true" : "false";
-        else
-          value = text(field);
-        out << "| `" << name << "` | " << type << " | " << (value == "nan" ? "unset" : value)
-            << " | " << unit << " | " << meaning << " |\n";
-      });
+      p, [&](const char* name, auto& field, const char* unit, const Limits& limits,
+             const char* meaning) { out << paramMarkdownRow(name, field, unit, limits, meaning); });
   return out.str();
 }
 

@@ -87,7 +87,8 @@ std::vector<std::string> loadLocalizationParams(const ParamSource& source, NodeP
 /// Names set in `source` that neither table knows.
 std::vector<std::string> unknownLocalizationParams(const ParamSource& source);
 
-/// The table as README markdown rows: | name | type | default | unit | meaning |.
+/// The rows of the parameter table in docs/localization.md (as slam's,
+/// formatParamsMarkdown): | `~name` | type | `default` | unit | range | meaning |
 std::string formatLocalizationParamsMarkdown();
 
 }  // namespace minor

@@ -3,10 +3,10 @@
 // docs' table (docs/ros_api.md) all come from visitParams, so they cannot drift apart.
 #pragma once
 
-#include <cmath>
 #include <string>
 #include <vector>
 
+#include "declared_param.h"
 #include "minor/slam_options.h"
 #include "minor/trajectory_map.h"
 #include "param_source.h"
@@ -31,33 +31,10 @@ struct NodeParams {
   int occupied_peak_radius = 2;
   std::string map_file = "~/minor_map";
   bool save_map_on_exit = false;
-  std::string state_file;  // empty: a new map
+  std::string state_file;         // empty: a new map
 
   NodeParams();
 };
-
-/// The values a number may take: [min, max], an open end excluding its bound.
-/// Strings must not be empty (unless empty_ok); bools take either value.
-struct Limits {
-  double min = 0.0, max = 0.0;
-  bool min_open = false, max_open = false;
-  bool empty_ok = false;  // a string that may be empty (an optional file)
-
-  bool admits(double v) const {
-    return std::isfinite(v) && (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
-  }
-  /// "[1, 10000]", "(0, 1]"
-  std::string text() const;
-};
-inline Limits closed(double lo, double hi) {
-  return {lo, hi, false, false};
-}
-/// (0, hi]
-inline Limits positive(double hi) {
-  return {0.0, hi, true, false};
-}
-inline const Limits kAny{};                                   // strings and bools
-inline const Limits kOptional{0.0, 0.0, false, false, true};  // a string that may be empty
 
 /// Calls f(name, field, unit, limits, meaning) for every parameter, in table order.
 template <typename F>
