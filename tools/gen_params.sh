@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Regenerates minor/config/slam.yaml and the parameter table of docs/ros_api.md
 # from the defaults compiled into the node (slam_params.h), so the three never
-# drift, and the GMapping -> minor table of docs/migrating.md from
-# src/node/gmapping_names.cpp.
+# drift, the GMapping -> minor table of docs/migrating.md from
+# src/node/gmapping_names.cpp, and localization_node's parameter table and
+# amcl -> minor table of docs/localization.md from localization_params.h and
+# src/node/amcl_names.cpp.
 set -euo pipefail
 . "$(dirname "$0")/common.sh"
 OFFLINE="$WS/devel/lib/minor/slam_offline"
@@ -36,4 +38,10 @@ replace_block docs/ros_api.md params "| name | type | default | unit | range | m
   "$("$OFFLINE" --print-params-markdown)"
 replace_block docs/migrating.md gmapping "| GMapping | minor | note |" \
   "$("$OFFLINE" --print-gmapping-markdown)"
-msg "regenerated minor/config/slam.yaml, the parameter table (docs/ros_api.md) and the GMapping table (docs/migrating.md)"
+replace_block docs/localization.md localization_params \
+  "| name | type | default | unit | range | meaning |" \
+  "$("$OFFLINE" --print-localization-markdown)"
+# --print-amcl-markdown writes its own header row and separator: the block's are used.
+replace_block docs/localization.md amcl "| amcl | minor | note |" \
+  "$("$OFFLINE" --print-amcl-markdown | tail -n +3)"
+msg "regenerated minor/config/slam.yaml, the parameter table (docs/ros_api.md), the GMapping table (docs/migrating.md) and localization's parameter and amcl tables (docs/localization.md)"

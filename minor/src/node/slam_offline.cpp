@@ -7,11 +7,14 @@
 //                [--load-state FILE [--initial-pose X,Y,YAW]] [--save-state FILE]
 //   slam_offline --bag FILE --out DIR --localize MAP.yaml [--initial-pose X,Y,YAW] ...
 //   slam_offline --print-params | --print-params-markdown | --print-gmapping-markdown
+//   slam_offline --print-localization-markdown | --print-amcl-markdown
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "amcl_names.h"
 #include "gmapping_names.h"
+#include "localization_params.h"
 #include "localization_runner.h"
 #include "minor/atomic_file.h"
 #include "offline_runner.h"
@@ -41,7 +44,8 @@ void usage() {
          "                       frame); with --load-state, default: where the saved run\n"
          "                       stopped; with --localize, default: found by a global search\n"
          "       slam_offline --print-params | --print-params-markdown | "
-         "--print-gmapping-markdown\n";
+         "--print-gmapping-markdown\n"
+         "       slam_offline --print-localization-markdown | --print-amcl-markdown\n";
 }
 
 struct Arguments {
@@ -50,6 +54,7 @@ struct Arguments {
   std::string save_state, load_state, initial_pose;
   std::vector<std::pair<std::string, std::string>> overrides;
   bool print_params = false, print_markdown = false, print_gmapping = false, help = false;
+  bool print_localization = false, print_amcl = false;
   minor::OfflineRunner::Progress progress = minor::OfflineRunner::Progress::kAuto;
 };
 
@@ -101,6 +106,10 @@ bool parseArguments(int argc, char** argv, Arguments* args) {
       args->print_markdown = true;
     } else if (a == "--print-gmapping-markdown") {
       args->print_gmapping = true;
+    } else if (a == "--print-localization-markdown") {
+      args->print_localization = true;
+    } else if (a == "--print-amcl-markdown") {
+      args->print_amcl = true;
     } else if (a == "-h" || a == "--help") {
       args->help = true;
     } else if (a.size() > 3 && a[0] == '_' && a.find(":=") != std::string::npos) {
@@ -253,6 +262,15 @@ int main(int argc, char** argv) {
   }
   if (args.print_gmapping) {
     std::cout << minor::formatGmappingMarkdown();
+    return 0;
+  }
+  // localization_node's tables (docs/localization.md), its defaults as it loads them.
+  if (args.print_localization) {
+    std::cout << minor::formatLocalizationParamsMarkdown();
+    return 0;
+  }
+  if (args.print_amcl) {
+    std::cout << minor::formatAmclMarkdown();
     return 0;
   }
   minor::NodeParams params;
