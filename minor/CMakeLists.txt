@@ -64,6 +64,7 @@ add_library(${PROJECT_NAME}_core
   src/core/pose_graph.cpp
   src/core/render_grid.cpp
   src/core/resampler.cpp
+  src/core/resume_localization.cpp
   src/core/scan_matcher.cpp
   src/core/sensor_model.cpp
   src/core/slam_option_fields.cpp

@@ -70,3 +70,5 @@ odom_wait: 3
 map_file: ~/minor_map
 save_map_on_exit: false
 state_file: ""
+resume_pose: ""
+resume_check_pose: true

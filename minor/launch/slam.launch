@@ -16,6 +16,7 @@
   <arg name="speed" default="1.0" doc="simulated seconds per wall second (with use_sim_time)"/>
   <arg name="seed" default="-1" doc="simulator noise seed (-1: random)"/>
   <arg name="state" default="unset" doc="saved state to resume mapping from (~save_state, slam_offline --save-state); unset: a new map"/>
+  <arg name="resume_pose" default="unset" doc="with state: X,Y,YAW (m, m, rad) where the robot stands in the loaded map; unset: the saved pose if the first scan fits there, else found by a global search"/>
 
   <include file="$(find minor)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -29,6 +30,7 @@
     <arg name="particles" value="$(arg particles)"/>
     <arg name="params" value="$(arg params)"/>
     <arg name="state" value="$(arg state)"/>
+    <arg name="resume_pose" value="$(arg resume_pose)"/>
   </include>
 
   <node if="$(arg autodrive)" pkg="minor" type="autodrive" name="autodrive" output="screen">

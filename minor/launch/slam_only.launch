@@ -14,6 +14,7 @@
   <arg name="map_file" default="unset" doc="base path written by ~save_map; unset: the params file's (~/minor_map)"/>
   <arg name="save_map_on_exit" default="unset" doc="true/false: save map and trajectory on shutdown; unset: the params file's"/>
   <arg name="state" default="unset" doc="saved state to resume mapping from (sets state_file); unset: the params file's (a new map)"/>
+  <arg name="resume_pose" default="unset" doc="with state: X,Y,YAW (m, m, rad) where the robot stands in the loaded map; unset: the saved pose if the first scan fits there, else found by a global search"/>
   <arg name="use_sim_time" default="unset" doc="true/false: set /use_sim_time (true for a bag played with --clock); unset: leave it"/>
 
   <param if="$(eval arg('use_sim_time') not in ('', 'unset'))" name="/use_sim_time" value="$(arg use_sim_time)"/>
@@ -29,6 +30,7 @@
     <param if="$(eval arg('map_file') not in ('', 'unset'))" name="map_file" value="$(arg map_file)"/>
     <param if="$(eval arg('save_map_on_exit') not in ('', 'unset'))" name="save_map_on_exit" value="$(arg save_map_on_exit)"/>
     <param if="$(eval arg('state') not in ('', 'unset'))" name="state_file" value="$(arg state)"/>
+    <param if="$(eval arg('resume_pose') not in ('', 'unset'))" name="resume_pose" type="str" value="$(arg resume_pose)"/>
     <remap from="scan" to="$(arg scan_topic)"/>
   </node>
 

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <memory>
+#include <utility>
 
 #include "minor/dense_trajectory.h"
 #include "minor/laser_scan.h"
@@ -154,6 +155,10 @@ class Mapper {
   LoopBackEnd loop_;
   bool live_;
   std::optional<Pose2D> resume_pose_;  // explicit initial pose of a pending resume
+  // A resume that did not continue the saved odometry: the saved part's records
+  // and updates, so that trajectory() does not bend the saved part's last scans
+  // toward the first update of the new one (the robot may have been carried).
+  std::optional<std::pair<size_t, size_t>> resume_break_;
   ResumeReport resume_;
   bool finished_ = false;  // finish() ran and no update came since
 };

@@ -39,6 +39,7 @@ void Mapper::reset() {
   information_.clear();
   loop_.reset();
   resume_pose_.reset();
+  resume_break_.reset();
   resume_ = ResumeReport();
   finished_ = false;
 }
@@ -225,6 +226,7 @@ Mapper::Outcome Mapper::resumeAt(ScanInput scan, const std::optional<Pose2D>& ra
       resume_.fit = m.fit.normalized();
   }
   resume_.localized = pose;
+  resume_break_ = std::make_pair(records_.size(), filter_.scanCount());
   const double res = filter_.options().resolution;
   filter_.relocate(pose, scan.odom, scan.stamp, res, 0.5 * res);
   return update(std::move(scan), raw_odom);
@@ -270,7 +272,20 @@ std::vector<StampedPose> Mapper::trajectory() {
   const std::vector<PosedScan> global = globalHistory();
   for (size_t i = 0; i < history.size() && i < global.size(); ++i)
     history[i].pose = global[i].pose;
-  return denseTrajectory(scans, history);
+  if (!resume_break_ || resume_break_->first > scans.size() ||
+      resume_break_->second > history.size())
+    return denseTrajectory(scans, history);
+  // Each side of a resume's break on its own: odometry carries the saved part's
+  // last scans forward instead of bending them to the new part's first update.
+  const auto [records, updates] = *resume_break_;
+  std::vector<StampedPose> out =
+      denseTrajectory({scans.begin(), scans.begin() + static_cast<std::ptrdiff_t>(records)},
+                      {history.begin(), history.begin() + static_cast<std::ptrdiff_t>(updates)});
+  const std::vector<StampedPose> after =
+      denseTrajectory({scans.begin() + static_cast<std::ptrdiff_t>(records), scans.end()},
+                      {history.begin() + static_cast<std::ptrdiff_t>(updates), history.end()});
+  out.insert(out.end(), after.begin(), after.end());
+  return out;
 }
 
 }  // namespace minor

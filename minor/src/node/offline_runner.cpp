@@ -59,7 +59,7 @@ void OfflineRunner::processScan(const sensor_msgs::LaserScan& scan) {
     }
     processor_ = std::make_unique<ScanProcessor>(params_, ScanProcessor::Mode::kOffline);
     if (before_first_scan_)
-      before_first_scan_(&processor_->mapper());
+      before_first_scan_(processor_.get());
   }
   ++counts_.scans;
   showProgress(false);
@@ -78,6 +78,12 @@ void OfflineRunner::processScan(const sensor_msgs::LaserScan& scan) {
       break;
     case ScanProcessor::Outcome::kTimeJump:
       std::cerr << "slam_offline: " << processor_->message() << "\n";
+      break;
+    case ScanProcessor::Outcome::kLocalizing:
+      // Once: the search's outcome is told when it ends (slam_offline's resume line).
+      if (!localizing_told_)
+        std::cerr << "slam_offline: " << processor_->message() << "\n";
+      localizing_told_ = true;
       break;
     case ScanProcessor::Outcome::kNoTransform:
       // A recording starts with scans older than the first transform that places

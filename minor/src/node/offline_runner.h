@@ -39,9 +39,11 @@ class OfflineRunner {
     kQuiet,
   };
   void setProgress(Progress p) { progress_ = p; }
-  /// Called with the mapper once it exists, before the first scan reaches it
-  /// (a resumed run restores it there).
-  void setBeforeFirstScan(std::function<void(Mapper*)> f) { before_first_scan_ = std::move(f); }
+  /// Called with the scan processor once it exists, before the first scan
+  /// reaches it (a resumed run is resumed there).
+  void setBeforeFirstScan(std::function<void(ScanProcessor*)> f) {
+    before_first_scan_ = std::move(f);
+  }
 
   /// Plays every bag, in order, into one run. Returns false with a message when
   /// a bag cannot be read or lacks the scan topic or tf.
@@ -71,8 +73,9 @@ class OfflineRunner {
   OfflineCounts counts_;
   double wall_time_ = 0.0;
   Progress progress_ = Progress::kAuto;
-  std::function<void(Mapper*)> before_first_scan_;
+  std::function<void(ScanProcessor*)> before_first_scan_;
   bool terminal_ = false;
+  bool localizing_told_ = false;  // a resume's search was reported
   size_t total_scans_ = 0;
   std::vector<std::string> startup_messages_;  // tf misses before the first processed scan
   int progress_tenths_ = 0;                    // the last 10 % step reported (kAuto off a terminal)

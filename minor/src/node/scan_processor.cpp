@@ -60,8 +60,38 @@ ScanProcessor::ScanProcessor(const NodeParams& params, Mode mode)
       mapper_(params.slam, mode == Mode::kLive),
       using_odom_(params.slam.use_odom) {}
 
+bool ScanProcessor::resume(const ResumeSource& source, const std::optional<Pose2D>& initial_pose,
+                           std::string* error) {
+  resume_search_.reset();
+  // Restored at once, so that the loaded map is there to show while the robot
+  // is searched for; restored again at the pose the search finds.
+  if (!resumeMapper(source, initial_pose, &mapper_, error))
+    return false;
+  if (initial_pose)
+    return true;
+  ResumeLocalizationOptions o;
+  o.localizer = localizerOptions(params_.slam);
+  o.check_saved_pose = params_.resume_check_pose;
+  o.min_fit = o.localizer.global.min_fine_score;
+  resume_source_ = &source;
+  resume_search_ = std::make_unique<ResumeLocalization>(source.state, o, params_.slam.use_odom);
+  return true;
+}
+
+ScanProcessor::Outcome ScanProcessor::mapHeldScans() {
+  std::string error;
+  if (resume_search_->startPose() &&
+      !resumeMapper(*resume_source_, resume_search_->startPose(), &mapper_, &error))
+    message_ = error;  // cannot be: the same state was restored at resume()
+  Outcome last = Outcome::kProcessed;
+  for (ScanInput& scan : resume_search_->takeScans())
+    last = mapped(mapper_.addScan(std::move(scan)));
+  return last;
+}
+
 void ScanProcessor::reset() {
   mapper_.reset();
+  resume_search_.reset();
   last_stamp_ = -1.0;
   held_.clear();
 }
@@ -214,7 +244,17 @@ ScanProcessor::Outcome ScanProcessor::processInOrder(const sensor_msgs::LaserSca
     return Outcome::kRejected;
   }
   last_stamp_ = stamp;
-  switch (mapper_.addScan(std::move(input))) {
+  if (resume_search_ && !resume_search_->placed()) {
+    if (resume_search_->addScan(input))
+      return mapHeldScans();
+    message_ = describePlacement(*resume_search_);
+    return Outcome::kLocalizing;
+  }
+  return mapped(mapper_.addScan(std::move(input)));
+}
+
+ScanProcessor::Outcome ScanProcessor::mapped(Mapper::Outcome outcome) {
+  switch (outcome) {
     case Mapper::Outcome::kUpdated:
       ++counts_.processed;
       return Outcome::kProcessed;

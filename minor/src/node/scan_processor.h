@@ -4,6 +4,7 @@
 #pragma once
 
 #include <deque>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -11,7 +12,9 @@
 #include <tf2/buffer_core.h>
 
 #include "minor/mapper.h"
+#include "minor/resume_localization.h"
 #include "slam_params.h"
+#include "slam_state_io.h"
 
 namespace minor {
 
@@ -37,6 +40,7 @@ class ScanProcessor {
     kStale,        // older than the last processed scan: dropped
     kHeld,         // older, and held as possible evidence that time went back
     kOdomJump,     // odometry moved implausibly far: dropped, odometry re-anchored
+    kLocalizing,   // a resume is finding the robot in the loaded map: held, mapped once found
   };
 
   /// Who drives the processor. Live (the node): time going back is learnt from
@@ -69,6 +73,22 @@ class ScanProcessor {
   /// map->odom from the best particle (map->base when no odometry is used).
   Pose2D mapToOdom() const { return mapper_.mapToOdom(); }
 
+  /// Resumes mapping from `source` (which must outlive the processor). With
+  /// `initial_pose` the robot is taken to stand there at the next scan
+  /// (Mapper::restore). Without, it is first placed in the loaded map
+  /// (ResumeLocalization, by params.resume_check_pose): scans are held until then
+  /// (kLocalizing), then the mapper is restored at the pose found and given them
+  /// in order. False, with the reason, when the state cannot be continued.
+  bool resume(const ResumeSource& source, const std::optional<Pose2D>& initial_pose,
+              std::string* error);
+  /// True while a resume is still finding the robot (no map to show yet).
+  bool localizing() const { return resume_search_ && !resume_search_->placed(); }
+  /// How the last resume placed the robot (or that it is searching); "" when the
+  /// resume was given its pose.
+  std::string resumePlacement() const {
+    return resume_search_ ? describePlacement(*resume_search_) : std::string();
+  }
+
   void reset();
 
   /// The end of a scan's sweep: its stamp plus (beams - 1) * time_increment.
@@ -78,6 +98,10 @@ class ScanProcessor {
   Outcome processInOrder(const sensor_msgs::LaserScan& scan, const LaserScan& fields,
                          const tf2::BufferCore& tf);
   Outcome startOver(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf, double back);
+  /// Counts what the mapper did with a scan and says so.
+  Outcome mapped(Mapper::Outcome outcome);
+  /// The resume's robot was just placed: restores the mapper there and maps the held scans.
+  Outcome mapHeldScans();
   Pose2D sweepMotion(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf,
                      const std::optional<Pose2D>& odom) const;
 
@@ -90,6 +114,8 @@ class ScanProcessor {
   std::deque<sensor_msgs::LaserScan> held_;  // kFromStamps: the scans that went back
   std::string message_;
   ScanCounts counts_;
+  const ResumeSource* resume_source_ = nullptr;
+  std::unique_ptr<ResumeLocalization> resume_search_;
 };
 
 /// When `base_frame` is not in tf but the laser's frame has a parent, that

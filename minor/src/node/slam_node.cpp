@@ -43,14 +43,23 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeParams& pa
     std::lock_guard<std::mutex> lock(state_mutex_);
     std::string error;
     // Checked when it was read: only options changed since could refuse it.
-    if (!resumeMapper(*resume, std::nullopt, &processor_.mapper(), &error)) {
+    // Where the robot stands: resume_pose, else found (resume_check_pose).
+    std::optional<Pose2D> initial_pose;
+    Pose2D given;
+    if (!params_.resume_pose.empty() && parsePose(params_.resume_pose, &given, nullptr))
+      initial_pose = given;
+    if (!processor_.resume(*resume, initial_pose, &error)) {
       ROS_ERROR("minor: %s; mapping a new map", error.c_str());
     } else {
       for (const std::string& note : resume->notes)
         ROS_WARN("minor: %s", note.c_str());
       resumed_from_ = describeSource(*resume);
-      ROS_INFO("minor: %s; the robot is taken to stand where that run stopped",
-               resumed_from_.c_str());
+      ROS_INFO("minor: %s; %s", resumed_from_.c_str(),
+               initial_pose ? "the robot is taken to stand at resume_pose"
+               : params_.resume_check_pose
+                   ? "the saved pose is checked against the first scan, the loaded map "
+                     "searched when it does not fit"
+                   : "the robot is taken to stand where that run stopped");
       std::lock_guard<std::mutex> pose(pose_mutex_);
       map_to_odom_ = processor_.mapToOdom();
       map_publisher_->markChanged();
@@ -95,8 +104,12 @@ void SlamNode::handleScan(const sensor_msgs::LaserScan& scan) {
   const ros::WallTime start = ros::WallTime::now();
   std::lock_guard<std::mutex> lock(state_mutex_);
   const Outcome outcome = processor_.process(scan, tf_buffer_);
-  if (const std::optional<std::string> line = resumeLine(processor_.mapper(), &resumed_from_))
-    ROS_INFO("minor: %s", line->c_str());
+  if (!processor_.localizing()) {
+    if (const std::optional<std::string> line = resumeLine(processor_.mapper(), &resumed_from_)) {
+      const std::string placement = processor_.resumePlacement();
+      ROS_INFO("minor: %s%s%s", line->c_str(), placement.empty() ? "" : "; ", placement.c_str());
+    }
+  }
   switch (outcome) {
     case Outcome::kProcessed:
     case Outcome::kTimeJump: {
@@ -123,6 +136,10 @@ void SlamNode::handleScan(const sensor_msgs::LaserScan& scan) {
     case Outcome::kStale:
     case Outcome::kHeld:
       ROS_WARN_THROTTLE(5.0, "minor: %s", processor_.message().c_str());
+      break;
+    case Outcome::kLocalizing:
+      // map->odom stays the saved run's until the robot is found.
+      ROS_INFO_THROTTLE(5.0, "minor: resuming: %s", processor_.message().c_str());
       break;
   }
   if (outcome == Outcome::kProcessed || outcome == Outcome::kTimeJump ||

@@ -41,8 +41,11 @@ void usage() {
          "  --localize MAP.yaml  localize in a saved map instead of mapping (writes\n"
          "                       trajectory.csv and summary.yaml)\n"
          "  --initial-pose X,Y,YAW  where the robot stands at the first scan (m, m, rad, map\n"
-         "                       frame); with --load-state, default: where the saved run\n"
-         "                       stopped; with --localize, default: found by a global search\n"
+         "                       frame); with --load-state, default: the resume_pose\n"
+         "                       parameter, else where the saved run stopped if the first\n"
+         "                       scan fits there, else found by a global search of the\n"
+         "                       loaded map (resume_check_pose); with --localize, default:\n"
+         "                       found by a global search\n"
          "       slam_offline --print-params | --print-params-markdown | "
          "--print-gmapping-markdown\n"
          "       slam_offline --print-localization-markdown | --print-amcl-markdown\n";
@@ -161,6 +164,13 @@ int finishMapping(const Arguments& args, minor::OfflineRunner& runner,
                   const minor::ResumeSource& resume, minor::Mapper* mapper) {
   std::string error;
   const minor::ScanProcessor* processor = runner.processor();
+  if (processor && processor->localizing()) {
+    // Nothing of the bag is mapped onto a map the robot was never found in.
+    std::cerr << "slam_offline: the robot was not found in the loaded map by the end of the "
+                 "bags: "
+              << processor->resumePlacement() << "; nothing mapped, no output written\n";
+    return 3;
+  }
   if (!processor || processor->filter().scanCount() == 0) {
     const minor::ScanCounts c = processor ? processor->counts() : minor::ScanCounts();
     std::cerr << "slam_offline: no scan could be processed (" << runner.counts().scans << " read, "
@@ -173,11 +183,13 @@ int finishMapping(const Arguments& args, minor::OfflineRunner& runner,
     return 4;
   }
   std::cout << summary;
-  if (!args.load_state.empty())
+  if (!args.load_state.empty()) {
+    const std::string placement = processor->resumePlacement();
     std::cerr << "slam_offline: "
               << minor::describeResume(minor::describeSource(resume),
                                        processor->mapper().resumeReport())
-              << "\n";
+              << (placement.empty() ? "" : "; " + placement) << "\n";
+  }
   if (!args.save_state.empty()) {
     std::string message;
     const bool saved =
@@ -212,19 +224,21 @@ int runMapping(const Arguments& args, const minor::NodeParams& params) {
     }
   }
   // A state to resume is read and checked before the bag, and restored before
-  // its first scan.
+  // its first scan. Where the robot stands: --initial-pose, else resume_pose,
+  // else found in the loaded map (resume_check_pose).
   minor::ResumeSource resume;
   std::optional<minor::Pose2D> initial_pose;
-  if (!args.initial_pose.empty()) {
+  const std::string pose_text = !args.initial_pose.empty() ? args.initial_pose : params.resume_pose;
+  if (!pose_text.empty() && !args.load_state.empty()) {
     minor::Pose2D pose;
-    if (args.load_state.empty() || !minor::parsePose(args.initial_pose, &pose, &error)) {
-      std::cerr << "slam_offline: "
-                << (args.load_state.empty() ? "--initial-pose needs --load-state or --localize"
-                                            : error)
-                << "\n";
+    if (!minor::parsePose(pose_text, &pose, &error)) {
+      std::cerr << "slam_offline: " << error << "\n";
       return 2;
     }
     initial_pose = pose;
+  } else if (!args.initial_pose.empty()) {
+    std::cerr << "slam_offline: --initial-pose needs --load-state or --localize\n";
+    return 2;
   }
   if (!args.load_state.empty()) {
     if (!minor::loadResumeSource(args.load_state, params.slam, &resume, &error)) {
@@ -237,10 +251,10 @@ int runMapping(const Arguments& args, const minor::NodeParams& params) {
   minor::OfflineRunner runner(params);
   runner.setProgress(args.progress);
   minor::Mapper* mapper = nullptr;
-  runner.setBeforeFirstScan([&](minor::Mapper* m) {
-    mapper = m;
+  runner.setBeforeFirstScan([&](minor::ScanProcessor* processor) {
+    mapper = &processor->mapper();
     std::string why;
-    if (!args.load_state.empty() && !minor::resumeMapper(resume, initial_pose, m, &why))
+    if (!args.load_state.empty() && !processor->resume(resume, initial_pose, &why))
       std::cerr << "slam_offline: " << why << "\n";
   });
   if (!runner.play(args.bags, args.scan_topic, &error)) {

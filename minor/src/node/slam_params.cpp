@@ -1,5 +1,7 @@
 #include "slam_params.h"
 
+#include "slam_state_io.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <set>
@@ -20,6 +22,10 @@ std::vector<std::string> loadParams(const ParamSource& source, NodeParams* p) {
       *p, [&](const char* name, auto& field, const char* unit, const Limits& limits, const char*) {
         readDeclaredParam(source, name, field, unit, limits, &errors);
       });
+  std::string why;
+  Pose2D pose;
+  if (!p->resume_pose.empty() && !parsePose(p->resume_pose, &pose, &why))
+    errors.push_back("resume_pose: " + why);
   p->slam.seed = static_cast<uint64_t>(p->seed);
   // Closure edges weigh their matches as the filter weighs its own.
   p->slam.loop.match_temperature = p->slam.match_temperature;

@@ -32,6 +32,8 @@ struct NodeParams {
   std::string map_file = "~/minor_map";
   bool save_map_on_exit = false;
   std::string state_file;         // empty: a new map
+  std::string resume_pose;        // "X,Y,YAW" in the loaded map; empty: found
+  bool resume_check_pose = true;  // check the saved pose, search when it does not fit
 
   NodeParams();
 };
@@ -175,6 +177,13 @@ void visitParams(NodeParams& p, F&& f) {
     "saved state to resume at start (~save_state or slam_offline --save-state; Cartographer's "
     "load_state_filename); ~save_state writes it too; empty: a new map, ~save_state writes "
     "map_file.state");
+  f("resume_pose", p.resume_pose, "", kOptional,
+    "X,Y,YAW (m, m, rad): where the robot stands in the loaded map when it resumes (as "
+    "slam_offline --initial-pose); empty: the saved pose, checked as resume_check_pose says");
+  f("resume_check_pose", p.resume_check_pose, "", kAny,
+    "resuming without resume_pose: check the saved pose against the first scan and, when it "
+    "does not fit, search the whole loaded map first (scans held meanwhile, mapped once found); "
+    "false: take the saved pose as it is (a robot not moved since the save)");
 }
 
 /// Reads every parameter (missing ones keep their defaults), checks each against

@@ -110,6 +110,36 @@ std::string describeResume(const std::string& source, const Mapper::ResumeReport
   return s;
 }
 
+std::string describePlacement(const ResumeLocalization& r) {
+  const std::string score = r.savedFit() ? " (score " + fixed(*r.savedFit(), 3) + " of the " +
+                                               fixed(r.options().min_fit, 2) + " needed)"
+                                         : " (no points to score)";
+  switch (r.how()) {
+    case ResumeLocalization::How::kPending:
+      return "localizing in the loaded map: the first scan does not fit the saved pose" + score +
+             "; " + std::to_string(r.heldScans()) + " scans held, " + std::to_string(r.searches()) +
+             " global searches so far";
+    case ResumeLocalization::How::kContinued:
+      return "";  // Mapper::ResumeReport says so
+    case ResumeLocalization::How::kSavedPose:
+      return r.options().check_saved_pose
+                 ? "the first scan fits the saved pose" + score
+                 : "the saved pose taken unchecked (resume_check_pose false)";
+    case ResumeLocalization::How::kSearched: {
+      std::string s = "the first scan did not fit the saved pose" + score +
+                      ": found by a global search of the loaded map " +
+                      fixed(r.placedStamp() - r.firstStamp(), 1) + " s later (" +
+                      std::to_string(r.searches()) + " searches); the " +
+                      std::to_string(r.placedHeld() - 1) +
+                      " scans before it are mapped from odometry";
+      if (r.droppedScans())
+        s += ", " + std::to_string(r.droppedScans()) + " could not be placed and were dropped";
+      return s;
+    }
+  }
+  return "";
+}
+
 std::optional<std::string> resumeLine(const Mapper& mapper, std::string* source) {
   if (source->empty() || mapper.resumeReport().pending)
     return std::nullopt;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "minor/mapper.h"
+#include "minor/resume_localization.h"
 #include "minor/slam_state.h"
 
 namespace minor {
@@ -40,6 +41,9 @@ std::string describeSource(const ResumeSource& source);
 /// One line on a resume: its source (describeSource) and how its first scan
 /// placed the robot.
 std::string describeResume(const std::string& source, const Mapper::ResumeReport& report);
+/// How a resume placed the robot in the loaded map, or that it is searching;
+/// "" when the saved run simply went on (describeResume says so).
+std::string describePlacement(const ResumeLocalization& placement);
 /// After a resume from `*source` (describeSource), the describeResume line once
 /// the first scan has placed the robot, then `*source` is cleared; nothing
 /// before that, after it, or when time went back and the map was reset meanwhile.
