@@ -7,11 +7,14 @@
 //                [--load-state FILE [--initial-pose X,Y,YAW]] [--save-state FILE]
 //   slam_offline --bag FILE --out DIR --localize MAP.yaml [--initial-pose X,Y,YAW] ...
 //   slam_offline --print-params | --print-params-markdown | --print-gmapping-markdown
+//   slam_offline --print-localization-markdown | --print-amcl-markdown
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "amcl_names.h"
 #include "gmapping_names.h"
+#include "localization_params.h"
 #include "localization_runner.h"
 #include "minor/atomic_file.h"
 #include "offline_runner.h"
@@ -38,10 +41,14 @@ void usage() {
          "  --localize MAP.yaml  localize in a saved map instead of mapping (writes\n"
          "                       trajectory.csv and summary.yaml)\n"
          "  --initial-pose X,Y,YAW  where the robot stands at the first scan (m, m, rad, map\n"
-         "                       frame); with --load-state, default: where the saved run\n"
-         "                       stopped; with --localize, default: found by a global search\n"
+         "                       frame); with --load-state, default: the resume_pose\n"
+         "                       parameter, else where the saved run stopped if the first\n"
+         "                       scan fits there, else found by a global search of the\n"
+         "                       loaded map (resume_check_pose); with --localize, default:\n"
+         "                       found by a global search\n"
          "       slam_offline --print-params | --print-params-markdown | "
-         "--print-gmapping-markdown\n";
+         "--print-gmapping-markdown\n"
+         "       slam_offline --print-localization-markdown | --print-amcl-markdown\n";
 }
 
 struct Arguments {
@@ -50,6 +57,7 @@ struct Arguments {
   std::string save_state, load_state, initial_pose;
   std::vector<std::pair<std::string, std::string>> overrides;
   bool print_params = false, print_markdown = false, print_gmapping = false, help = false;
+  bool print_localization = false, print_amcl = false;
   minor::OfflineRunner::Progress progress = minor::OfflineRunner::Progress::kAuto;
 };
 
@@ -101,6 +109,10 @@ bool parseArguments(int argc, char** argv, Arguments* args) {
       args->print_markdown = true;
     } else if (a == "--print-gmapping-markdown") {
       args->print_gmapping = true;
+    } else if (a == "--print-localization-markdown") {
+      args->print_localization = true;
+    } else if (a == "--print-amcl-markdown") {
+      args->print_amcl = true;
     } else if (a == "-h" || a == "--help") {
       args->help = true;
     } else if (a.size() > 3 && a[0] == '_' && a.find(":=") != std::string::npos) {
@@ -152,6 +164,13 @@ int finishMapping(const Arguments& args, minor::OfflineRunner& runner,
                   const minor::ResumeSource& resume, minor::Mapper* mapper) {
   std::string error;
   const minor::ScanProcessor* processor = runner.processor();
+  if (processor && processor->localizing()) {
+    // Nothing of the bag is mapped onto a map the robot was never found in.
+    std::cerr << "slam_offline: the robot was not found in the loaded map by the end of the "
+                 "bags: "
+              << processor->resumePlacement() << "; nothing mapped, no output written\n";
+    return 3;
+  }
   if (!processor || processor->filter().scanCount() == 0) {
     const minor::ScanCounts c = processor ? processor->counts() : minor::ScanCounts();
     std::cerr << "slam_offline: no scan could be processed (" << runner.counts().scans << " read, "
@@ -164,11 +183,13 @@ int finishMapping(const Arguments& args, minor::OfflineRunner& runner,
     return 4;
   }
   std::cout << summary;
-  if (!args.load_state.empty())
+  if (!args.load_state.empty()) {
+    const std::string placement = processor->resumePlacement();
     std::cerr << "slam_offline: "
               << minor::describeResume(minor::describeSource(resume),
                                        processor->mapper().resumeReport())
-              << "\n";
+              << (placement.empty() ? "" : "; " + placement) << "\n";
+  }
   if (!args.save_state.empty()) {
     std::string message;
     const bool saved =
@@ -203,19 +224,21 @@ int runMapping(const Arguments& args, const minor::NodeParams& params) {
     }
   }
   // A state to resume is read and checked before the bag, and restored before
-  // its first scan.
+  // its first scan. Where the robot stands: --initial-pose, else resume_pose,
+  // else found in the loaded map (resume_check_pose).
   minor::ResumeSource resume;
   std::optional<minor::Pose2D> initial_pose;
-  if (!args.initial_pose.empty()) {
+  const std::string pose_text = !args.initial_pose.empty() ? args.initial_pose : params.resume_pose;
+  if (!pose_text.empty() && !args.load_state.empty()) {
     minor::Pose2D pose;
-    if (args.load_state.empty() || !minor::parsePose(args.initial_pose, &pose, &error)) {
-      std::cerr << "slam_offline: "
-                << (args.load_state.empty() ? "--initial-pose needs --load-state or --localize"
-                                            : error)
-                << "\n";
+    if (!minor::parsePose(pose_text, &pose, &error)) {
+      std::cerr << "slam_offline: " << error << "\n";
       return 2;
     }
     initial_pose = pose;
+  } else if (!args.initial_pose.empty()) {
+    std::cerr << "slam_offline: --initial-pose needs --load-state or --localize\n";
+    return 2;
   }
   if (!args.load_state.empty()) {
     if (!minor::loadResumeSource(args.load_state, params.slam, &resume, &error)) {
@@ -228,10 +251,10 @@ int runMapping(const Arguments& args, const minor::NodeParams& params) {
   minor::OfflineRunner runner(params);
   runner.setProgress(args.progress);
   minor::Mapper* mapper = nullptr;
-  runner.setBeforeFirstScan([&](minor::Mapper* m) {
-    mapper = m;
+  runner.setBeforeFirstScan([&](minor::ScanProcessor* processor) {
+    mapper = &processor->mapper();
     std::string why;
-    if (!args.load_state.empty() && !minor::resumeMapper(resume, initial_pose, m, &why))
+    if (!args.load_state.empty() && !processor->resume(resume, initial_pose, &why))
       std::cerr << "slam_offline: " << why << "\n";
   });
   if (!runner.play(args.bags, args.scan_topic, &error)) {
@@ -253,6 +276,15 @@ int main(int argc, char** argv) {
   }
   if (args.print_gmapping) {
     std::cout << minor::formatGmappingMarkdown();
+    return 0;
+  }
+  // localization_node's tables (docs/localization.md), its defaults as it loads them.
+  if (args.print_localization) {
+    std::cout << minor::formatLocalizationParamsMarkdown();
+    return 0;
+  }
+  if (args.print_amcl) {
+    std::cout << minor::formatAmclMarkdown();
     return 0;
   }
   minor::NodeParams params;

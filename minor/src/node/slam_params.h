@@ -3,10 +3,10 @@
 // docs' table (docs/ros_api.md) all come from visitParams, so they cannot drift apart.
 #pragma once
 
-#include <cmath>
 #include <string>
 #include <vector>
 
+#include "declared_param.h"
 #include "minor/slam_options.h"
 #include "minor/trajectory_map.h"
 #include "param_source.h"
@@ -31,33 +31,12 @@ struct NodeParams {
   int occupied_peak_radius = 2;
   std::string map_file = "~/minor_map";
   bool save_map_on_exit = false;
-  std::string state_file;  // empty: a new map
+  std::string state_file;         // empty: a new map
+  std::string resume_pose;        // "X,Y,YAW" in the loaded map; empty: found
+  bool resume_check_pose = true;  // check the saved pose, search when it does not fit
 
   NodeParams();
 };
-
-/// The values a number may take: [min, max], an open end excluding its bound.
-/// Strings must not be empty (unless empty_ok); bools take either value.
-struct Limits {
-  double min = 0.0, max = 0.0;
-  bool min_open = false, max_open = false;
-  bool empty_ok = false;  // a string that may be empty (an optional file)
-
-  bool admits(double v) const {
-    return std::isfinite(v) && (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
-  }
-  /// "[1, 10000]", "(0, 1]"
-  std::string text() const;
-};
-inline Limits closed(double lo, double hi) {
-  return {lo, hi, false, false};
-}
-/// (0, hi]
-inline Limits positive(double hi) {
-  return {0.0, hi, true, false};
-}
-inline const Limits kAny{};                                   // strings and bools
-inline const Limits kOptional{0.0, 0.0, false, false, true};  // a string that may be empty
 
 /// Calls f(name, field, unit, limits, meaning) for every parameter, in table order.
 template <typename F>
@@ -198,6 +177,13 @@ void visitParams(NodeParams& p, F&& f) {
     "saved state to resume at start (~save_state or slam_offline --save-state; Cartographer's "
     "load_state_filename); ~save_state writes it too; empty: a new map, ~save_state writes "
     "map_file.state");
+  f("resume_pose", p.resume_pose, "", kOptional,
+    "X,Y,YAW (m, m, rad): where the robot stands in the loaded map when it resumes (as "
+    "slam_offline --initial-pose); empty: the saved pose, checked as resume_check_pose says");
+  f("resume_check_pose", p.resume_check_pose, "", kAny,
+    "resuming without resume_pose: check the saved pose against the first scan and, when it "
+    "does not fit, search the whole loaded map first (scans held meanwhile, mapped once found); "
+    "false: take the saved pose as it is (a robot not moved since the save)");
 }
 
 /// Reads every parameter (missing ones keep their defaults), checks each against
