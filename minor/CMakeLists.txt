@@ -135,6 +135,7 @@ catkin_install_python(PROGRAMS
   scripts/autodrive
   scripts/benchmark_live
   scripts/benchmark_localize
+  scripts/benchmark_localize_sim
   scripts/benchmark_radish
   scripts/benchmark_state
   scripts/demo_recorder
