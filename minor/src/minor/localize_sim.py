@@ -208,15 +208,23 @@ def score_run(run, map_to_world):
     wrong = [(p[0], float(e), float(h)) for p, e, h, s in zip(conf, d, a, scored)
              if s and math.isfinite(e) and (e > WRONG_XY or h > WRONG_YAW)]
     out["wrong"] = wrong
-    if loc is None:
-        out.update(localized=False, end_s=run["end"] - t0,
-                   travel_m=travel(run["truth"], t0, run["end"]))
-        return out
-    i = conf.index(loc)
-    out.update(localized=True, after_s=loc[0] - t0, travel_m=travel(run["truth"], t0, loc[0]),
-               error_m=float(d[i]), error_rad=float(a[i]),
-               cpu_s=run["cpu"].get("localized", math.nan) - run["cpu"].get("first_scan", 0.0),
-               cpu_start_s=run["cpu"].get("first_scan", math.nan))
+    seeded = run.get("seeded_at")   # not found alone: given an initialpose then
+    # (the scan that takes it may have begun a little before it was sent)
+    if loc is None or (seeded is not None and loc[0] >= seeded - SCAN_PERIOD):
+        gave_up = seeded if seeded is not None else run["end"]
+        out.update(localized=False, end_s=gave_up - t0, travel_m=travel(run["truth"], t0,
+                                                                        gave_up),
+                   seeded=seeded is not None)
+        if loc is None:
+            return out
+    else:
+        i = conf.index(loc)
+        out.update(localized=True, after_s=loc[0] - t0,
+                   travel_m=travel(run["truth"], t0, loc[0]),
+                   error_m=float(d[i]), error_rad=float(a[i]),
+                   cpu_s=run["cpu"].get("localized", math.nan) -
+                   run["cpu"].get("first_scan", 0.0),
+                   cpu_start_s=run["cpu"].get("first_scan", math.nan))
     # Tracking: from localized to the first jump (or the end).
     t_end = min([k["t"] - SCAN_PERIOD for k in run.get("kidnaps", [])] + [run["end"]])
     seg = [(p, e) for p, e in zip(conf, d) if loc[0] <= p[0] < t_end and math.isfinite(e)]
@@ -227,6 +235,7 @@ def score_run(run, map_to_world):
         errs = np.array([e for _, e in seg])
         out.update(ate_m=ate["rmse_m"], ate_max_m=ate["max_m"],
                    map_frame_median_m=float(np.median(errs)),
+                   map_frame_rmse_m=float(np.sqrt(np.mean(errs ** 2))),
                    map_frame_max_m=float(np.max(errs)), tracked_s=seg[-1][0][0] - seg[0][0][0],
                    tracked_poses=len(seg))
     for k in run.get("kidnaps", []):
@@ -255,23 +264,33 @@ def _f(v, fmt="%.2f"):
     return "-" if v is None or (isinstance(v, float) and not math.isfinite(v)) else fmt % v
 
 
+def wrong_count(r):
+    """'N (M by position)': confident poses at a wrong place, and those off in position
+    (the rest are off in heading only)."""
+    wrong = r.get("wrong", [])
+    return "%d (%d by position)" % (len(wrong), sum(1 for _, e, _ in wrong if e > WRONG_XY))
+
+
 def start_row(world, i, r):
     s = r.get("start") or (math.nan, math.nan, math.nan)
     pose = "(%.2f, %.2f, %.2f)" % tuple(s)
     if not r.get("localized"):
-        return "| %s | %d | %s | no (%.1f s, %.2f m driven) | - | - | - | - | - | %d |" % (
-            world, i, pose, r.get("end_s", math.nan), r.get("travel_m", math.nan),
-            len(r.get("wrong", [])))
-    return "| %s | %d | %s | %s s, %s m | %s m, %s rad | %s s | %s m | %s m | %s m | %d |" % (
+        why = ", ambiguous (said %d times)" % r["ambiguous_logged"] \
+            if r.get("ambiguous_logged") else ""
+        why += "; then given an initialpose" if r.get("seeded") else ""
+        return "| %s | %d | %s | no (%.1f s, %.2f m driven%s) | - | - | - | - | %s |" % (
+            world, i, pose, r.get("end_s", math.nan), r.get("travel_m", math.nan), why,
+            wrong_count(r))
+    return "| %s | %d | %s | %s s, %s m | %s m, %s rad | %s s | %s m | %s / %s / %s m | %s |" % (
         world, i, pose, _f(r["after_s"]), _f(r["travel_m"]), _f(r["error_m"], "%.3f"),
         _f(r["error_rad"], "%.3f"), _f(r["cpu_s"]), _f(r.get("ate_m"), "%.4f"),
-        _f(r.get("map_frame_median_m"), "%.4f"), _f(r.get("map_frame_max_m"), "%.3f"),
-        len(r.get("wrong", [])))
+        _f(r.get("map_frame_rmse_m"), "%.4f"), _f(r.get("map_frame_median_m"), "%.4f"),
+        _f(r.get("map_frame_max_m"), "%.3f"), len(r.get("wrong", [])))
 
 
 START_HEADER = ("| world | start | pose (x, y, yaw) | localized after (sim s, m) | error then "
-                "| CPU to localize | tracking ATE (SE(2) fit, RMSE) | in the map's frame: median "
-                "| max | wrong-place poses |\n|---|---|---|---|---|---|---|---|---|---|")
+                "| CPU to localize | tracking ATE (SE(2) fit, RMSE) | in the map's frame: RMSE "
+                "/ median / max | wrong-place poses |\n|---|---|---|---|---|---|---|---|---|")
 
 
 def kidnap_row(world, i, k):
@@ -295,7 +314,7 @@ def summary(world, results):
     loc = [r for r in results if r.get("localized")]
     kid = [k for r in results for k in r.get("kidnaps", [])]
     rec = [k for k in kid if k.get("recovered")]
-    ates = [r["ate_m"] for r in loc if "ate_m" in r]
+    ates = [r["ate_m"] for r in loc if "ate_m" in r]   # the runs that found themselves
 
     def worst(vals):
         return max(vals) if vals else math.nan
@@ -311,17 +330,21 @@ def summary(world, results):
         "worst_recovery_s": worst([k["recovered_after_s"] for k in rec]),
         # Runs with any confident pose at a wrong place (a kidnap's found pose included).
         "wrong_places": sum(1 for r in results if r.get("wrong")),
+        "wrong_positions": sum(1 for r in results
+                               if any(e > WRONG_XY for _, e, _ in r.get("wrong", []))),
     }
 
 
 def format_summary(s):
     return ("%s: localized %d of %d (worst %s sim s, %s m of driving, %s CPU s); tracking ATE "
             "median %s m, worst %s m; kidnaps: lost reported %d of %d, found again at the right "
-            "place %d of %d (worst %s sim s); runs with a wrong place: %d" % (
+            "place %d of %d (worst %s sim s); runs with a wrong place: %d (%d off in position, the "
+            "rest in heading only)" % (
                 s["world"], s["localized"], s["starts"], _f(s["worst_after_s"]),
                 _f(s["worst_travel_m"]), _f(s["worst_cpu_s"]), _f(s["ate_median_m"], "%.4f"),
                 _f(s["ate_worst_m"], "%.4f"), s["lost_reported"], s["kidnaps"], s["recovered"],
-                s["kidnaps"], _f(s["worst_recovery_s"]), s["wrong_places"]))
+                s["kidnaps"], _f(s["worst_recovery_s"]), s["wrong_places"],
+                s["wrong_positions"]))
 
 
 # --- soak -------------------------------------------------------------------

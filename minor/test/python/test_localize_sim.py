@@ -193,3 +193,17 @@ def test_soak_figures():
     assert len(rows) == 60 and rows[0][1] == pytest.approx(1.0)
     flat = ls.soak_figures([(60.0 * i, 0.0, 30.0) for i in range(10)])
     assert flat["rss_slope_mb_per_h"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_given_an_initialpose_is_not_localized_but_still_tracked():
+    def pose(t, world):
+        return None if t < 10.0 else to_map(world) + (0.01,)
+    run = _run(line, pose)
+    run["seeded_at"] = 10.0
+    r = ls.score_run(run, M2W)
+    assert not r["localized"] and r["seeded"]
+    assert r["end_s"] == pytest.approx(10.0)
+    assert r["map_frame_median_m"] == pytest.approx(0.0, abs=1e-6)   # tracking still scored
+    s = ls.summary("w", [r])
+    assert s["localized"] == 0 and math.isnan(s["ate_median_m"])
+    assert "initialpose" in ls.start_row("w", 0, r)
