@@ -252,6 +252,7 @@ def score_run(run, map_to_world):
                      travel_m=travel(run["truth"], k["t"], p[0]),
                      error_m=float(d[back]), error_rad=float(a[back]))
             r["right_place"] = bool(d[back] <= WRONG_XY and a[back] <= WRONG_YAW)
+            r["right_position"] = bool(d[back] <= WRONG_XY)
             if "cpu_recovered" in k and "cpu_jump" in k:
                 r["cpu_s"] = k["cpu_recovered"] - k["cpu_jump"]
         out["kidnaps"].append(r)
@@ -285,7 +286,7 @@ def start_row(world, i, r):
         world, i, pose, _f(r["after_s"]), _f(r["travel_m"]), _f(r["error_m"], "%.3f"),
         _f(r["error_rad"], "%.3f"), _f(r["cpu_s"]), _f(r.get("ate_m"), "%.4f"),
         _f(r.get("map_frame_rmse_m"), "%.4f"), _f(r.get("map_frame_median_m"), "%.4f"),
-        _f(r.get("map_frame_max_m"), "%.3f"), len(r.get("wrong", [])))
+        _f(r.get("map_frame_max_m"), "%.3f"), wrong_count(r))
 
 
 START_HEADER = ("| world | start | pose (x, y, yaw) | localized after (sim s, m) | error then "
@@ -301,7 +302,8 @@ def kidnap_row(world, i, k):
     return "| %s | %d | %s | %s | %s s, %s m | %s m, %s rad | %s |" % (
         world, i, to, lost, _f(k["recovered_after_s"]), _f(k["travel_m"]),
         _f(k["error_m"], "%.3f"), _f(k["error_rad"], "%.3f"),
-        "yes" if k["right_place"] else "WRONG PLACE")
+        "yes" if k["right_place"] else "heading off (position right)"
+        if k.get("right_position") else "WRONG PLACE")
 
 
 KIDNAP_HEADER = ("| world | start | teleported to | lost reported after | found again after "
@@ -326,6 +328,7 @@ def summary(world, results):
         "ate_median_m": statistics.median(ates) if ates else math.nan,
         "ate_worst_m": worst(ates),
         "kidnaps": len(kid), "recovered": sum(1 for k in rec if k["right_place"]),
+        "recovered_position": sum(1 for k in rec if k.get("right_position")),
         "lost_reported": sum(1 for k in kid if k.get("lost_after_s") is not None),
         "worst_recovery_s": worst([k["recovered_after_s"] for k in rec]),
         # Runs with any confident pose at a wrong place (a kidnap's found pose included).
@@ -338,12 +341,13 @@ def summary(world, results):
 def format_summary(s):
     return ("%s: localized %d of %d (worst %s sim s, %s m of driving, %s CPU s); tracking ATE "
             "median %s m, worst %s m; kidnaps: lost reported %d of %d, found again at the right "
-            "place %d of %d (worst %s sim s); runs with a wrong place: %d (%d off in position, the "
+            "place %d of %d (at the right position %d; worst %s sim s); runs with a wrong place: %d (%d off in position, the "
             "rest in heading only)" % (
                 s["world"], s["localized"], s["starts"], _f(s["worst_after_s"]),
                 _f(s["worst_travel_m"]), _f(s["worst_cpu_s"]), _f(s["ate_median_m"], "%.4f"),
                 _f(s["ate_worst_m"], "%.4f"), s["lost_reported"], s["kidnaps"], s["recovered"],
-                s["kidnaps"], _f(s["worst_recovery_s"]), s["wrong_places"],
+                s["kidnaps"], s["recovered_position"], _f(s["worst_recovery_s"]),
+                s["wrong_places"],
                 s["wrong_positions"]))
 
 
