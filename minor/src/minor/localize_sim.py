@@ -196,6 +196,11 @@ def score_run(run, map_to_world):
     d, a = errors(conf, truth_map)
     t0 = run["t0"]
     out = {"start": run.get("start"), "kidnaps": []}
+    searches = run.get("searches", [])   # (sim s, the node's global searches so far)
+
+    def searches_until(t):
+        n = [c for s, c in searches if s <= t]
+        return n[-1] if n else None
     loc = next((p for p in conf if p[0] >= t0), None)
     # Windows in which a confident pose is not scored: from a jump to the node's "lost"
     # (a node that never says it is confident at the old place: wrong from LOST_GRACE on).
@@ -224,7 +229,8 @@ def score_run(run, map_to_world):
                    error_m=float(d[i]), error_rad=float(a[i]),
                    cpu_s=run["cpu"].get("localized", math.nan) -
                    run["cpu"].get("first_scan", 0.0),
-                   cpu_start_s=run["cpu"].get("first_scan", math.nan))
+                   cpu_start_s=run["cpu"].get("first_scan", math.nan),
+                   searches=searches_until(loc[0] + 1.0))
     # Tracking: from localized to the first jump (or the end).
     t_end = min([k["t"] - SCAN_PERIOD for k in run.get("kidnaps", [])] + [run["end"]])
     seg = [(p, e) for p, e in zip(conf, d) if loc[0] <= p[0] < t_end and math.isfinite(e)]
@@ -253,6 +259,8 @@ def score_run(run, map_to_world):
                      error_m=float(d[back]), error_rad=float(a[back]))
             r["right_place"] = bool(d[back] <= WRONG_XY and a[back] <= WRONG_YAW)
             r["right_position"] = bool(d[back] <= WRONG_XY)
+            a0, a1 = searches_until(k["t"]), searches_until(p[0] + 1.0)
+            r["searches"] = None if a0 is None or a1 is None else a1 - a0
             if "cpu_recovered" in k and "cpu_jump" in k:
                 r["cpu_s"] = k["cpu_recovered"] - k["cpu_jump"]
         out["kidnaps"].append(r)
@@ -272,6 +280,11 @@ def wrong_count(r):
     return "%d (%d by position)" % (len(wrong), sum(1 for _, e, _ in wrong if e > WRONG_XY))
 
 
+def searches_note(r):
+    n = r.get("searches")
+    return "" if n is None else " (%d search%s)" % (n, "" if n == 1 else "es")
+
+
 def start_row(world, i, r):
     s = r.get("start") or (math.nan, math.nan, math.nan)
     pose = "(%.2f, %.2f, %.2f)" % tuple(s)
@@ -282,8 +295,8 @@ def start_row(world, i, r):
         return "| %s | %d | %s | no (%.1f s, %.2f m driven%s) | - | - | - | - | %s |" % (
             world, i, pose, r.get("end_s", math.nan), r.get("travel_m", math.nan), why,
             wrong_count(r))
-    return "| %s | %d | %s | %s s, %s m | %s m, %s rad | %s s | %s m | %s / %s / %s m | %s |" % (
-        world, i, pose, _f(r["after_s"]), _f(r["travel_m"]), _f(r["error_m"], "%.3f"),
+    return "| %s | %d | %s | %s s, %s m%s | %s m, %s rad | %s s | %s m | %s / %s / %s m | %s |" % (
+        world, i, pose, _f(r["after_s"]), _f(r["travel_m"]), searches_note(r), _f(r["error_m"], "%.3f"),
         _f(r["error_rad"], "%.3f"), _f(r["cpu_s"]), _f(r.get("ate_m"), "%.4f"),
         _f(r.get("map_frame_rmse_m"), "%.4f"), _f(r.get("map_frame_median_m"), "%.4f"),
         _f(r.get("map_frame_max_m"), "%.3f"), wrong_count(r))
@@ -299,8 +312,8 @@ def kidnap_row(world, i, k):
     lost = _f(k.get("lost_after_s")) + " s" if k.get("lost_after_s") is not None else "never"
     if not k.get("recovered"):
         return "| %s | %d | %s | %s | no | - | - |" % (world, i, to, lost)
-    return "| %s | %d | %s | %s | %s s, %s m | %s m, %s rad | %s |" % (
-        world, i, to, lost, _f(k["recovered_after_s"]), _f(k["travel_m"]),
+    return "| %s | %d | %s | %s | %s s, %s m%s | %s m, %s rad | %s |" % (
+        world, i, to, lost, _f(k["recovered_after_s"]), _f(k["travel_m"]), searches_note(k),
         _f(k["error_m"], "%.3f"), _f(k["error_rad"], "%.3f"),
         "yes" if k["right_place"] else "heading off (position right)"
         if k.get("right_position") else "WRONG PLACE")
