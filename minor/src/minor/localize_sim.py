@@ -375,11 +375,15 @@ def soak_figures(samples):
     cpu = np.array([s[1] for s in samples], float)
     rss = np.array([s[2] for s in samples], float)
     slope = float(np.polyfit(t - t[0], rss, 1)[0]) * 3600.0 if np.ptp(t) > 0 else math.nan
+    # The first sample is taken as the node starts, before its first scans.
+    steady = float(np.polyfit(t[1:] - t[1], rss[1:], 1)[0]) * 3600.0 \
+        if len(t) > 2 and np.ptp(t[1:]) > 0 else math.nan
     span = float(t[-1] - t[0])
     return {"wall_s": span, "cpu_s": float(cpu[-1] - cpu[0]),
             "cpu_percent": 100.0 * float(cpu[-1] - cpu[0]) / span if span > 0 else math.nan,
             "rss_first_mb": float(rss[0]), "rss_last_mb": float(rss[-1]),
-            "rss_max_mb": float(rss.max()), "rss_slope_mb_per_h": slope}
+            "rss_max_mb": float(rss.max()), "rss_slope_mb_per_h": slope,
+            "rss_slope_after_first_mb_per_h": steady}
 
 
 def soak_rows(samples):

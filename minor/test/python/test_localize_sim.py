@@ -193,6 +193,10 @@ def test_soak_figures():
     assert len(rows) == 60 and rows[0][1] == pytest.approx(1.0)
     flat = ls.soak_figures([(60.0 * i, 0.0, 30.0) for i in range(10)])
     assert flat["rss_slope_mb_per_h"] == pytest.approx(0.0, abs=1e-9)
+    # A start-up step before the first minute, flat after it.
+    step = ls.soak_figures([(0.0, 0.0, 20.0)] + [(60.0 * i, 0.0, 25.0) for i in range(1, 10)])
+    assert step["rss_slope_mb_per_h"] > 1.0
+    assert step["rss_slope_after_first_mb_per_h"] == pytest.approx(0.0, abs=1e-9)
 
 
 def test_given_an_initialpose_is_not_localized_but_still_tracked():
