@@ -33,7 +33,7 @@ struct GlobalLocalizerOptions {
   /// the best already there makes the answer ambiguous (a long corridor: 0.98
   /// and more on the ACES log; a room turned half round: 0.93).
   double min_score = 0.45;
-  int candidates = 2;
+  int candidates = 4;
   double candidate_ratio = 0.8;
   double coarse_ambiguity = 0.97;
   /// Each refined on the map's own cells and scored by the matcher's fit (1 -
@@ -45,6 +45,13 @@ struct GlobalLocalizerOptions {
   double ambiguity = 0.9;
   double distinct_xy = 0.6;      // m
   double distinct_theta = 0.35;  // rad
+};
+
+/// One place the search considered: its pose refined on the map's cells.
+struct GlobalCandidate {
+  Pose2D pose;                // of the newest scan's base, in the map frame
+  double coarse_score = 0.0;  // on the coarse grid, 0..1
+  double fit = 0.0;           // the matcher's fit on the map's cells, 0..1
 };
 
 struct GlobalResult {
@@ -59,12 +66,40 @@ struct GlobalResult {
   double score = 0.0;
   Pose2D second;  // the best pose clearly apart from `pose` (kAmbiguous)
   double second_score = 0.0;
+  /// Every candidate refined, best fit first (also when ambiguous): the
+  /// hypotheses that travel then tells apart.
+  std::vector<GlobalCandidate> candidates;
+  /// The best coarse score of a place clearly apart from the best, or 0 when
+  /// none reached `candidate_ratio` of it: how wide the search's margin is.
+  double coarse_second = 0.0;
+  double coarse_best = 0.0;
+  Pose2D odom;         // the odometry pose of the newest scan searched
   int points = 0;      // points searched
   int scans = 0;       // scans joined
   long evaluated = 0;  // candidates scored, all levels and searches
 };
 
 const char* toString(GlobalResult::Status status);
+
+struct GlobalSearchContext;
+
+/// One whole-map search over a snapshot of the scans: it owns its points and
+/// shares the localizer's immutable grids, so it can run on another thread
+/// while the localizer goes on (the map must outlive it).
+class GlobalSearchJob {
+ public:
+  GlobalResult run() const;
+  /// The odometry pose of the newest scan in the snapshot: the result is for it.
+  const Pose2D& odom() const { return odom_; }
+  int points() const { return static_cast<int>(points_.size()); }
+
+ private:
+  friend class GlobalLocalizer;
+  std::shared_ptr<const GlobalSearchContext> context_;
+  std::vector<Point2D> points_;
+  int scans_ = 0;
+  Pose2D odom_;
+};
 
 class GlobalLocalizer {
  public:
@@ -82,7 +117,9 @@ class GlobalLocalizer {
 
   /// Searches the whole map for the newest scan's pose, with the window's
   /// scans joined to it (in that scan's base frame, by odometry).
-  GlobalResult search() const;
+  GlobalResult search() const { return job().run(); }
+  /// The same search as a job to run later or elsewhere.
+  GlobalSearchJob job() const;
 
   /// The joined points of the window in the newest scan's base frame.
   std::vector<Point2D> joinedPoints() const;
@@ -92,12 +129,9 @@ class GlobalLocalizer {
     Pose2D odom;
     std::vector<Point2D> hits;
   };
-  const OccupancyGrid& map_;
   GlobalLocalizerOptions options_;
-  std::unique_ptr<MatchGrid> coarse_, fine_;
-  OccupancyGrid coarse_grid_;
+  std::shared_ptr<const GlobalSearchContext> context_;
   std::deque<WindowScan> window_;
-  double min_x_ = 0, min_y_ = 0, max_x_ = 0, max_y_ = 0;  // the map's bounds, m
 };
 
 /// A copy of `grid` at `factor` times its cell size, each cell the darkest of its

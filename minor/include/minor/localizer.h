@@ -15,6 +15,7 @@
 #include "minor/motion_model.h"
 #include "minor/occupancy_grid.h"
 #include "minor/pose2d.h"
+#include "minor/pose_hypotheses.h"
 #include "minor/scan_matcher.h"
 #include "minor/slam_options.h"
 #include "minor/thread_pool.h"
@@ -49,12 +50,15 @@ struct LocalizerOptions {
   /// While searching (no pose, or lost), one global search per this much travel
   /// (farther apart while they keep failing).
   double search_travel = 0.5;  // m (the same in rad of turn)
-  /// A found pose is taken when the next search finds it again, moved by
-  /// odometry, within confirm_xy / confirm_theta (0 confirmations: at once).
-  int confirmations = 1;
-  double confirm_xy = 0.3;     // m
-  double confirm_theta = 0.1;  // rad
+  /// Standing still with a place found by a wide margin, the search looks again
+  /// at a newer scan this often (s), until `hypotheses.still_searches` agree.
+  double still_search_period = 1.0;  // s
+  /// The search is handed out as a job (takeSearchRequest) for the caller to run
+  /// elsewhere and return (addSearchResult), instead of run inside addScan.
+  bool background_search = false;
   GlobalLocalizerOptions global;
+  /// The places the searches find, told apart by travel before one is taken.
+  HypothesisOptions hypotheses;
   QualityOptions quality;
 };
 
@@ -81,8 +85,16 @@ struct LocalizationUpdate {
   bool updated = false;      // the particles were updated at this scan
   bool relocalized = false;  // the pose was (re)seeded at this scan: the one allowed jump
   bool became_lost = false;
-  bool searched = false;  // a global search ran at this scan ...
-  GlobalResult search;    // ... with this result
+  bool searched = false;  // a global search's result landed at this scan ...
+  GlobalResult search;    // ... this one
+  int hypotheses = 0;     // places still told apart (while searching or lost)
+};
+
+/// A global search to run off the processing thread: its job, and the id its
+/// result must come back with.
+struct SearchRequest {
+  GlobalSearchJob job;
+  uint64_t id = 0;
 };
 
 class Localizer {
@@ -100,6 +112,16 @@ class Localizer {
   /// the base at the stamp.
   LocalizationUpdate addScan(const ScanPoints& points, double stamp, const Pose2D& odom);
 
+  /// With `background_search`: the search that addScan asked for, if one waits
+  /// (at most one is out at a time).
+  std::optional<SearchRequest> takeSearchRequest();
+  /// Its result: used at the next scan, carried there by odometry. A result
+  /// whose search the localizer no longer waits for (a kidnap, a reset, an
+  /// initial pose since) is dropped.
+  void addSearchResult(uint64_t id, const GlobalResult& result);
+  /// A search is out and its result not back.
+  bool searchInFlight() const { return in_flight_ != 0; }
+
   LocalizerState state() const { return state_; }
   const LocalizerOptions& options() const { return options_; }
   /// The particles' poses and normalised weights.
@@ -108,6 +130,8 @@ class Localizer {
   size_t lostCount() const { return lost_count_; }
   size_t relocalizations() const { return relocalizations_; }
   size_t globalSearches() const { return searches_; }
+  /// The places still told apart while searching or lost.
+  const PoseHypotheses& hypotheses() const { return hypotheses_; }
 
  private:
   struct Particle {
@@ -121,7 +145,8 @@ class Localizer {
   std::array<double, 9> particleCovariance() const;
   /// The inverse curvature of the match cost at `pose`.
   std::array<double, 9> matchCovariance(const ScanPoints& points, const Pose2D& pose) const;
-  bool searchDue(const Pose2D& odom) const;
+  bool searchDue(const Pose2D& odom, double stamp) const;
+  void forgetSearches();
 
   const OccupancyGrid& map_;
   LocalizerOptions options_;
@@ -135,7 +160,11 @@ class Localizer {
   double pending_sigma_xy_ = 0.0, pending_sigma_theta_ = 0.0;
   Pose2D update_odom_;  // odometry at the last filter update (or seeding)
   std::optional<Pose2D> last_search_odom_;
-  std::optional<std::pair<Pose2D, Pose2D>> candidate_;  // found, unconfirmed: pose, odometry
+  double last_search_stamp_ = 0.0;
+  PoseHypotheses hypotheses_;
+  std::optional<SearchRequest> request_;         // asked for, not taken yet
+  uint64_t in_flight_ = 0, next_search_id_ = 1;  // the search out (0: none)
+  std::optional<GlobalResult> landed_;           // back, not used yet
   std::optional<Pose2D> map_to_odom_;
   std::array<double, 9> match_covariance_{};
   bool have_match_covariance_ = false;

@@ -51,20 +51,33 @@ OccupancyGrid downsampleDarkest(const OccupancyGrid& grid, int factor) {
   return out;
 }
 
+// What every search reads and nobody writes: shared by the jobs.
+struct GlobalSearchContext {
+  GlobalSearchContext(const OccupancyGrid& m, const GlobalLocalizerOptions& o)
+      : map(m), options(o) {}
+  const OccupancyGrid& map;
+  GlobalLocalizerOptions options;
+  OccupancyGrid coarse_grid;
+  std::unique_ptr<MatchGrid> coarse, fine;
+  double min_x = 0, min_y = 0, max_x = 0, max_y = 0;  // the map's bounds, m
+};
+
 GlobalLocalizer::GlobalLocalizer(const OccupancyGrid& map, const GlobalLocalizerOptions& options)
-    : map_(map), options_(options) {
+    : options_(options) {
+  auto c = std::make_shared<GlobalSearchContext>(map, options);
   const int factor =
       std::max(1, static_cast<int>(std::lround(options_.search_resolution / map.resolution())));
-  coarse_grid_ = downsampleDarkest(map, factor);
-  coarse_ = std::make_unique<MatchGrid>(coarse_grid_, kCoarseLevels);
-  fine_ = std::make_unique<MatchGrid>(map, kFineLevels);
+  c->coarse_grid = downsampleDarkest(map, factor);
+  c->coarse = std::make_unique<MatchGrid>(c->coarse_grid, kCoarseLevels);
+  c->fine = std::make_unique<MatchGrid>(map, kFineLevels);
   int x0, y0, x1, y1;
   if (map.bounds(&x0, &y0, &x1, &y1)) {
-    min_x_ = x0 * map.resolution();
-    min_y_ = y0 * map.resolution();
-    max_x_ = (x1 + 1) * map.resolution();
-    max_y_ = (y1 + 1) * map.resolution();
+    c->min_x = x0 * map.resolution();
+    c->min_y = y0 * map.resolution();
+    c->max_x = (x1 + 1) * map.resolution();
+    c->max_y = (y1 + 1) * map.resolution();
   }
+  context_ = std::move(c);
 }
 
 GlobalLocalizer::~GlobalLocalizer() = default;
@@ -120,98 +133,115 @@ std::vector<Point2D> GlobalLocalizer::joinedPoints() const {
   return out;
 }
 
-GlobalResult GlobalLocalizer::search() const {
+GlobalSearchJob GlobalLocalizer::job() const {
+  GlobalSearchJob j;
+  j.context_ = context_;
+  j.points_ = joinedPoints();
+  j.scans_ = static_cast<int>(window_.size());
+  if (!window_.empty())
+    j.odom_ = window_.back().odom;
+  return j;
+}
+
+GlobalResult GlobalSearchJob::run() const {
   GlobalResult result;
-  const std::vector<Point2D> points = joinedPoints();
+  result.odom = odom_;
+  const std::vector<Point2D>& points = points_;
   result.points = static_cast<int>(points.size());
-  result.scans = static_cast<int>(window_.size());
-  if (points.empty())
+  result.scans = scans_;
+  if (points.empty() || !context_)
     return result;
+  const GlobalSearchContext& ctx = *context_;
+  const GlobalLocalizerOptions& options = ctx.options;
   WindowSearch w;
-  w.centre = Pose2D(0.5 * (min_x_ + max_x_), 0.5 * (min_y_ + max_y_), 0.0);
-  w.xy = 0.5 * std::max(max_x_ - min_x_, max_y_ - min_y_);
+  w.centre = Pose2D(0.5 * (ctx.min_x + ctx.max_x), 0.5 * (ctx.min_y + ctx.max_y), 0.0);
+  w.xy = 0.5 * std::max(ctx.max_x - ctx.min_x, ctx.max_y - ctx.min_y);
   w.theta = kPi;
-  w.min_score = options_.min_score;
-  const WindowMatch best = searchWindow(*coarse_, points, w);
+  w.min_score = options.min_score;
+  const WindowMatch best = searchWindow(*ctx.coarse, points, w);
   result.evaluated += best.evaluated;
   if (!best.found) {
     result.status = GlobalResult::Status::kNoMatch;
     return result;
   }
+  result.coarse_best = best.score;
   // The coarse grid finds candidates; the map's own cells judge them. Every
   // place clearly apart from those found already (in position or in heading)
   // that scores near the best on the coarse grid is one.
   std::vector<Pose2D> candidates = {best.pose};
   std::vector<double> coarse_scores = {best.score};
-  for (int k = 1; k < options_.candidates; ++k) {
+  for (int k = 1; k < options.candidates; ++k) {
     WindowSearch other = w;
-    other.min_score = std::max(options_.min_score, options_.candidate_ratio * best.score);
+    other.min_score = std::max(options.min_score, options.candidate_ratio * best.score);
     other.exclude_also = candidates;
-    other.exclude_xy = options_.distinct_xy;
-    other.exclude_theta = options_.distinct_theta;
-    const WindowMatch m = searchWindow(*coarse_, points, other);
+    other.exclude_xy = options.distinct_xy;
+    other.exclude_theta = options.distinct_theta;
+    const WindowMatch m = searchWindow(*ctx.coarse, points, other);
     result.evaluated += m.evaluated;
     if (!m.found)
       break;
     candidates.push_back(m.pose);
     coarse_scores.push_back(m.score);
   }
-  // Two places alike already on the coarse grid: the scans do not tell them
-  // apart (two alike rooms, a long corridor), whatever the refinement says.
-  if (candidates.size() > 1 && coarse_scores[1] >= options_.coarse_ambiguity * best.score) {
-    result.status = GlobalResult::Status::kAmbiguous;
-    result.score = best.score;
-    result.pose = best.pose;
-    result.second = candidates[1];
-    result.second_score = coarse_scores[1];
-    return result;
-  }
+  if (coarse_scores.size() > 1)
+    result.coarse_second = coarse_scores[1];
   ScanMatcherOptions refine;
-  refine.sigma_xy = map_.resolution() * 0.5;
+  refine.sigma_xy = ctx.map.resolution() * 0.5;
   refine.sigma_theta = 0.005;
   refine.max_iterations = 300;
   refine.failures_before_halving = 20;
   refine.max_halvings = 3;
   refine.coarse_halvings = 0;
-  struct Refined {
-    Pose2D pose;
-    double score;
-  };
-  std::vector<Refined> refined;
-  for (const Pose2D& c : candidates) {
+  for (size_t k = 0; k < candidates.size(); ++k) {
     WindowSearch fine;
-    fine.centre = c;
-    fine.xy = 1.5 * coarse_->resolution();
+    fine.centre = candidates[k];
+    fine.xy = 1.5 * ctx.coarse->resolution();
     fine.theta = 0.03;
     fine.min_score = -1.0;
-    const WindowMatch f = searchWindow(*fine_, points, fine);
+    const WindowMatch f = searchWindow(*ctx.fine, points, fine);
     result.evaluated += f.evaluated;
-    Rng rng(mixSeed(static_cast<uint64_t>(points.size() + refined.size())));
-    const MatchResult m = matchScan(map_, points, f.found ? f.pose : c, refine, &rng);
+    Rng rng(mixSeed(static_cast<uint64_t>(points.size() + k)));
+    const MatchResult m =
+        matchScan(ctx.map, points, f.found ? f.pose : candidates[k], refine, &rng);
     // Judged by the matcher's own fit, which tells free space (a point where
     // the map saw through) from unknown: a wrong place puts points in rooms.
-    refined.push_back({m.pose, 1.0 - scoreScan(map_, points, m.pose).normalized()});
+    result.candidates.push_back(
+        {m.pose, coarse_scores[k], 1.0 - scoreScan(ctx.map, points, m.pose).normalized()});
   }
-  std::sort(refined.begin(), refined.end(),
-            [](const Refined& a, const Refined& b) { return a.score > b.score; });
+  std::vector<GlobalCandidate>& refined = result.candidates;
+  // Two places alike already on the coarse grid: the scans do not tell them
+  // apart (two alike rooms, a long corridor), whatever the refinement says.
+  if (candidates.size() > 1 && coarse_scores[1] >= options.coarse_ambiguity * best.score) {
+    result.status = GlobalResult::Status::kAmbiguous;
+    result.score = best.score;
+    result.pose = refined[0].pose;
+    result.second = refined[1].pose;
+    result.second_score = coarse_scores[1];
+    std::stable_sort(
+        refined.begin(), refined.end(),
+        [](const GlobalCandidate& a, const GlobalCandidate& b) { return a.fit > b.fit; });
+    return result;
+  }
+  std::stable_sort(
+      refined.begin(), refined.end(),
+      [](const GlobalCandidate& a, const GlobalCandidate& b) { return a.fit > b.fit; });
   result.pose = refined[0].pose;
-  result.score = refined[0].score;
-  if (result.score < options_.min_fine_score) {
+  result.score = refined[0].fit;
+  if (result.score < options.min_fine_score) {
     result.status = GlobalResult::Status::kNoMatch;
     return result;
   }
   for (size_t k = 1; k < refined.size(); ++k) {
     const Pose2D& p = refined[k].pose;
     const bool apart =
-        std::hypot(p.x - result.pose.x, p.y - result.pose.y) >= options_.distinct_xy ||
-        std::abs(normalizeAngle(p.theta - result.pose.theta)) >= options_.distinct_theta;
+        std::hypot(p.x - result.pose.x, p.y - result.pose.y) >= options.distinct_xy ||
+        std::abs(normalizeAngle(p.theta - result.pose.theta)) >= options.distinct_theta;
     // Nearly as good, counted above what a scan lying wholly in unknown space
     // would score (0.5): that much any pose gets for nothing.
-    if (apart &&
-        refined[k].score - kUnknownFit >= options_.ambiguity * (result.score - kUnknownFit)) {
+    if (apart && refined[k].fit - kUnknownFit >= options.ambiguity * (result.score - kUnknownFit)) {
       result.status = GlobalResult::Status::kAmbiguous;
       result.second = p;
-      result.second_score = refined[k].score;
+      result.second_score = refined[k].fit;
       return result;
     }
   }

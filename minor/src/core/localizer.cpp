@@ -60,7 +60,9 @@ Localizer::Localizer(const OccupancyGrid& map, const LocalizerOptions& options)
       options_(options),
       pool_(std::make_unique<ThreadPool>(options.threads)),
       global_(map, options.global),
-      lost_(options.quality) {
+      lost_(options.quality),
+      hypotheses_(map, options.hypotheses, options.matcher, options.motion, options.prior_min_xy,
+                  options.prior_min_theta, options.match_temperature) {
   options_.particles = std::max(1, options_.particles);
 }
 
@@ -75,10 +77,28 @@ void Localizer::setInitialPose(const Pose2D& pose, double sigma_xy, double sigma
 void Localizer::startGlobalLocalization() {
   state_ = LocalizerState::kSearching;
   failed_searches_ = 0;
-  candidate_.reset();
   pending_pose_.reset();
-  last_search_odom_.reset();
+  forgetSearches();
   lost_.reset();
+}
+
+void Localizer::forgetSearches() {
+  hypotheses_.clear();
+  last_search_odom_.reset();
+  request_.reset();
+  in_flight_ = 0;  // a result still out is dropped when it comes back
+  landed_.reset();
+}
+
+std::optional<SearchRequest> Localizer::takeSearchRequest() {
+  std::optional<SearchRequest> r;
+  r.swap(request_);
+  return r;
+}
+
+void Localizer::addSearchResult(uint64_t id, const GlobalResult& result) {
+  if (id != 0 && id == in_flight_)
+    landed_ = result;
 }
 
 MatchPrior Localizer::motionPrior(const Pose2D& predicted, const Pose2D& delta) const {
@@ -181,9 +201,15 @@ std::array<double, 9> Localizer::matchCovariance(const ScanPoints& points,
   return c;
 }
 
-bool Localizer::searchDue(const Pose2D& odom) const {
+bool Localizer::searchDue(const Pose2D& odom, double stamp) const {
+  if (in_flight_ != 0)
+    return false;
   if (!last_search_odom_)
     return true;
+  // Standing still with a place found by a wide margin: another look, at a newer scan.
+  for (const PoseHypothesis& h : hypotheses_.hypotheses())
+    if (h.still_searches > 0 && stamp - last_search_stamp_ >= options_.still_search_period)
+      return true;
   // Searches that keep failing (the robot is off the map, or in a long stretch
   // of alike places) come farther apart: twice as far after every four, up to
   // eight times.
@@ -204,34 +230,41 @@ LocalizationUpdate Localizer::addScan(const ScanPoints& points, double stamp, co
   if (pending_pose_) {
     seed(*pending_pose_, pending_sigma_xy_, pending_sigma_theta_, salt);
     pending_pose_.reset();
+    forgetSearches();
     u.relocalized = true;
-  } else if (state_ != LocalizerState::kTracking && searchDue(odom)) {
-    u.searched = true;
-    u.search = global_.search();
-    ++searches_;
-    ++failed_searches_;
-    last_search_odom_ = odom;
-    std::optional<Pose2D> verified;
-    if (u.search.status == GlobalResult::Status::kFound) {
-      // The search answers for the newest scan it kept; odometry brings it here.
-      const Pose2D at = u.search.pose.compose(global_.newestOdom().between(odom));
-      // Taken only when the next search, after more travel, finds the same place
-      // (moved by odometry): one scan of a corridor can fit a wrong one well.
-      if (candidate_) {
-        const Pose2D expected = candidate_->first.compose(candidate_->second.between(odom));
-        if (travel(expected.between(at)) < options_.confirm_xy &&
-            std::abs(normalizeAngle(at.theta - expected.theta)) < options_.confirm_theta)
-          verified = at;
+  } else if (state_ != LocalizerState::kTracking) {
+    if (searchDue(odom, stamp)) {
+      // The window holds one scan (standing still): the look is at this newer one.
+      if (global_.scanCount() == 1) {
+        global_.clearScans();
+        global_.addScan(points.hits, odom);
       }
-      candidate_ = std::make_pair(at, odom);
-      if (options_.confirmations == 0)
-        verified = at;
-    } else {
-      candidate_.reset();
+      SearchRequest request{global_.job(), next_search_id_++};
+      in_flight_ = request.id;
+      last_search_odom_ = odom;
+      last_search_stamp_ = stamp;
+      if (options_.background_search)
+        request_ = std::move(request);
+      else
+        landed_ = request.job.run();
     }
-    if (verified) {
+    if (landed_) {
+      u.searched = true;
+      u.search = *landed_;
+      landed_.reset();
+      in_flight_ = 0;
+      ++searches_;
+      // Every place the search proposes is carried by odometry and scored
+      // against the scans until travel tells them apart.
+      hypotheses_.addSearch(u.search, points.match, odom,
+                            mixSeed(options_.seed ^ mixSeed(salt + 0x4C4F4F4BULL)));
+      failed_searches_ = hypotheses_.hypotheses().empty() ? failed_searches_ + 1 : 0;
+    }
+    hypotheses_.addScan(points.match, odom, mixSeed(options_.seed ^ mixSeed(salt + 0x4859ULL)));
+    u.hypotheses = static_cast<int>(hypotheses_.hypotheses().size());
+    if (const std::optional<Pose2D> verified = hypotheses_.verified(odom)) {
       const Pose2D at = *verified;
-      candidate_.reset();
+      forgetSearches();
       const bool same_place =
           had_pose && travel(estimate.between(at)) < options_.global.distinct_xy &&
           std::abs(normalizeAngle(at.theta - estimate.theta)) < options_.global.distinct_theta;
@@ -242,6 +275,7 @@ LocalizationUpdate Localizer::addScan(const ScanPoints& points, double stamp, co
         seed(at, options_.seed_sigma_xy, options_.seed_sigma_theta, salt);
         u.relocalized = true;
       }
+      failed_searches_ = 0;
     }
   }
   if (u.relocalized || (u.searched && state_ == LocalizerState::kTracking))
@@ -277,8 +311,7 @@ LocalizationUpdate Localizer::addScan(const ScanPoints& points, double stamp, co
     // The scans kept so far may be of the place the robot was taken from.
     global_.clearScans();
     global_.addScan(points.hits, odom);
-    last_search_odom_.reset();
-    candidate_.reset();
+    forgetSearches();
   }
   u.state = state_;
   u.has_pose = true;

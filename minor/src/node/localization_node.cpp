@@ -48,7 +48,9 @@ LocalizationNode::LocalizationNode(ros::NodeHandle nh, ros::NodeHandle pnh, cons
       tf_buffer_(ros::Duration(30.0)),
       diagnostics_(nh, pnh) {
   base_frame_ = node_.base_frame;
-  localizer_ = std::make_unique<Localizer>(map_.grid, params_.localizer);
+  LocalizerOptions options = params_.localizer;
+  options.background_search = true;  // on searcher_, not on the processing thread
+  localizer_ = std::make_unique<Localizer>(map_.grid, options);
   if (params_.hasInitialPose())
     localizer_->setInitialPose(
         Pose2D(params_.initial_pose_x, params_.initial_pose_y, params_.initial_pose_a));
@@ -81,6 +83,7 @@ LocalizationNode::LocalizationNode(ros::NodeHandle nh, ros::NodeHandle pnh, cons
                                                base_frame_ = base;
                                              });
   worker_ = std::thread([this] { processLoop(); });
+  searcher_ = std::thread([this] { searchLoop(); });
   ROS_INFO("minor: localizing in %s (%d x %d cells of %.3f m, from the %s), %s",
            params_.map.c_str(), map_.occupancy.width, map_.occupancy.height,
            map_.occupancy.resolution, map_.source == "minorgrid" ? "lossless grid" : "image",
@@ -91,6 +94,31 @@ LocalizationNode::~LocalizationNode() {
   receiver_->stop();
   if (worker_.joinable())
     worker_.join();
+  {
+    std::lock_guard<std::mutex> lock(search_mutex_);
+    stopping_ = true;
+  }
+  search_wake_.notify_all();
+  if (searcher_.joinable())
+    searcher_.join();
+}
+
+void LocalizationNode::searchLoop() {
+  for (;;) {
+    SearchRequest request;
+    {
+      std::unique_lock<std::mutex> lock(search_mutex_);
+      search_wake_.wait(lock, [this] { return stopping_ || search_; });
+      if (stopping_)
+        return;
+      request = std::move(*search_);
+      search_.reset();
+    }
+    // The job owns its points and reads only immutable grids: no lock held.
+    const GlobalResult result = request.job.run();
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    localizer_->addSearchResult(request.id, result);
+  }
 }
 
 void LocalizationNode::processLoop() {
@@ -128,6 +156,13 @@ void LocalizationNode::handleScan(const sensor_msgs::LaserScan& scan) {
     }
     u = localizer_->addScan(points, scan.header.stamp.toSec(), odom);
     last_ = u;
+    if (std::optional<SearchRequest> request = localizer_->takeSearchRequest()) {
+      {
+        std::lock_guard<std::mutex> search_lock(search_mutex_);
+        search_ = std::move(request);
+      }
+      search_wake_.notify_one();
+    }
     if (u.updated || u.relocalized) {
       geometry_msgs::PoseArray cloud;
       cloud.header.frame_id = node_.map_frame;

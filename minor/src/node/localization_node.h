@@ -5,11 +5,15 @@
 // name) and `~pause`; reports its state in /diagnostics.
 //
 // Threads: scans arrive through a ScanReceiver and are localized on the
-// processing thread; the tf timer, services and diagnostics run on the main
-// spinner. localizer_ and its inputs are guarded by state_mutex_, the published
-// map->odom by pose_mutex_.
+// processing thread; a global search runs on the search thread, over a
+// snapshot of the scans it needs, and hands its result back to the localizer
+// (so that no scan waits for a search); the tf timer, services and diagnostics
+// run on the main spinner. localizer_ and its inputs are guarded by
+// state_mutex_, the published map->odom by pose_mutex_, the search waiting to
+// run by search_mutex_.
 #pragma once
 
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -40,6 +44,7 @@ class LocalizationNode {
 
  private:
   void processLoop();
+  void searchLoop();
   void handleScan(const sensor_msgs::LaserScan& scan);
   void publishResult(const LocalizationUpdate& u, const ros::Time& stamp);
   void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg);
@@ -55,7 +60,12 @@ class LocalizationNode {
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   std::unique_ptr<ScanReceiver> receiver_;
-  std::thread worker_;
+  std::thread worker_, searcher_;
+
+  std::mutex search_mutex_;
+  std::condition_variable search_wake_;
+  std::optional<SearchRequest> search_;  // GUARDED_BY(search_mutex_)
+  bool stopping_ = false;                // GUARDED_BY(search_mutex_)
 
   std::mutex state_mutex_;
   std::unique_ptr<Localizer> localizer_;         // GUARDED_BY(state_mutex_)

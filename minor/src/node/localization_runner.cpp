@@ -113,6 +113,11 @@ void LocalizationRunner::processScan(const sensor_msgs::LaserScan& scan) {
                  u.search.points, u.search.scans);
   if (u.became_lost)
     std::fprintf(stderr, "slam_offline: lost at %.3f s (match %.2f)\n", t, u.quality.match);
+  if (u.relocalized) {
+    std::fprintf(stderr, "slam_offline: localized at %.3f s at (%.2f, %.2f, %.2f)\n", t, u.pose.x,
+                 u.pose.y, u.pose.theta);
+    counts_.relocalized_at.push_back(t);
+  }
   if (!u.has_pose)
     return;
   if (u.relocalized && counts_.localized_at < 0.0)
@@ -166,9 +171,18 @@ bool LocalizationRunner::writeOutputs(const std::string& out_dir, std::string* s
       localizer_ ? localizer_->lostCount() : 0, localizer_ ? localizer_->relocalizations() : 0,
       localizer_ ? localizer_->globalSearches() : 0, c.max_step_xy, c.max_step_theta, wall_time_,
       cpu_time_, duration, duration / wall, peakRssMb());
-  if (!writeFileAtomically(out_dir + "/summary.yaml", summary, error))
+  // The stamps at which the pose was (re)seeded, to check each against a reference.
+  std::string text = summary;
+  text += "relocalized_at_s: [";
+  for (size_t k = 0; k < c.relocalized_at.size(); ++k) {
+    char stamp[32];
+    std::snprintf(stamp, sizeof(stamp), "%s%.6f", k ? ", " : "", c.relocalized_at[k]);
+    text += stamp;
+  }
+  text += "]\n";
+  if (!writeFileAtomically(out_dir + "/summary.yaml", text, error))
     return false;
-  *summary_text = summary;
+  *summary_text = text;
   return true;
 }
 

@@ -29,6 +29,7 @@ struct LocalizationCounts {
   double max_step_xy = 0.0;                      // m: largest map->odom step while tracking
   double max_step_theta = 0.0;                   // rad
   size_t searches_told = 0;                      // global searches reported on stderr
+  std::vector<double> relocalized_at;            // s: every (re)seeding's stamp
 };
 
 class LocalizationRunner {

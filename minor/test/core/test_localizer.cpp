@@ -87,10 +87,12 @@ TEST(Localizer, FindsItselfThenTracksAKnownPathWithSmoothCorrections) {
       EXPECT_GT(u.covariance[0], 0.0);
       EXPECT_GT(u.covariance[4], 0.0);
     }
-  EXPECT_EQ(relocalized, 1);  // the global search, confirmed by the next one
-  // The second search comes after search_travel: the poses from then on.
-  EXPECT_GE(with_pose, static_cast<int>(2 * path.size()) -
-                           static_cast<int>(testOptions().search_travel / 0.05) - 2);
+  EXPECT_EQ(relocalized, 1);  // the global search's place, verified
+  // Verified within `still_searches` searches or `verify_travel`: the poses from then on.
+  const double verify =
+      std::min(testOptions().hypotheses.verify_travel,
+               testOptions().search_travel * testOptions().hypotheses.still_searches);
+  EXPECT_GE(with_pose, static_cast<int>(2 * path.size()) - static_cast<int>(verify / 0.05) - 2);
   EXPECT_LT(worst, 0.05);
   EXPECT_LE(worst_step, testOptions().max_correction_xy + 1e-9);
   EXPECT_EQ(loc.lostCount(), 0u);
@@ -144,7 +146,7 @@ TEST(Localizer, AKidnappedRobotIsLostThenFoundAgain) {
       EXPECT_LT(distance(u.pose, truth), 0.05) << "re-seeded at the wrong place";
       EXPECT_LT(std::abs(normalizeAngle(u.pose.theta - truth.theta)), 0.03);
     }
-    if (k > static_cast<size_t>(testOptions().search_travel / 0.05) + 1 && k < kidnap) {
+    if (k > static_cast<size_t>(testOptions().hypotheses.verify_travel / 0.05) + 1 && k < kidnap) {
       EXPECT_EQ(u.state, LocalizerState::kTracking) << k;
     }
     if (found_at && k > found_at + 5) {
