@@ -95,8 +95,12 @@ class GlobalSearchJob {
 
  private:
   friend class GlobalLocalizer;
+  GlobalResult runOn(const std::vector<Point2D>& points, int scans) const;
   std::shared_ptr<const GlobalSearchContext> context_;
   std::vector<Point2D> points_;
+  /// The newest scan alone, searched when the joined ones fit nowhere: the
+  /// odometry that joins them may be what is wrong.
+  std::vector<Point2D> newest_points_;
   int scans_ = 0;
   Pose2D odom_;
 };
@@ -121,8 +125,9 @@ class GlobalLocalizer {
   /// The same search as a job to run later or elsewhere.
   GlobalSearchJob job() const;
 
-  /// The joined points of the window in the newest scan's base frame.
-  std::vector<Point2D> joinedPoints() const;
+  /// The joined points of the window's newest `scans` scans (all when 0) in
+  /// the newest scan's base frame.
+  std::vector<Point2D> joinedPoints(int scans = 0) const;
 
  private:
   struct WindowScan {

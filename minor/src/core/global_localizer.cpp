@@ -100,7 +100,7 @@ void GlobalLocalizer::clearScans() {
   window_.clear();
 }
 
-std::vector<Point2D> GlobalLocalizer::joinedPoints() const {
+std::vector<Point2D> GlobalLocalizer::joinedPoints(int scans) const {
   std::vector<Point2D> out;
   if (window_.empty())
     return out;
@@ -110,7 +110,10 @@ std::vector<Point2D> GlobalLocalizer::joinedPoints() const {
   // One point per cell of `point_spacing`: the joined scans overlap, and the
   // search's cost grows with its points.
   std::unordered_set<long long> taken;
+  int joined = 0;
   for (auto it = window_.rbegin(); it != window_.rend(); ++it) {
+    if (scans > 0 && joined++ >= scans)
+      break;
     const Pose2D rel = newest.between(it->odom);
     for (const Point2D& h : it->hits) {
       const Point2D p = rel.transform(h);
@@ -138,17 +141,27 @@ GlobalSearchJob GlobalLocalizer::job() const {
   j.context_ = context_;
   j.points_ = joinedPoints();
   j.scans_ = static_cast<int>(window_.size());
+  if (j.scans_ > 1)
+    j.newest_points_ = joinedPoints(1);
   if (!window_.empty())
     j.odom_ = window_.back().odom;
   return j;
 }
 
 GlobalResult GlobalSearchJob::run() const {
+  GlobalResult joined = runOn(points_, scans_);
+  if (joined.status != GlobalResult::Status::kNoMatch || newest_points_.empty())
+    return joined;
+  GlobalResult alone = runOn(newest_points_, 1);
+  alone.evaluated += joined.evaluated;
+  return alone.status == GlobalResult::Status::kNoMatch ? joined : alone;
+}
+
+GlobalResult GlobalSearchJob::runOn(const std::vector<Point2D>& points, int scans) const {
   GlobalResult result;
   result.odom = odom_;
-  const std::vector<Point2D>& points = points_;
   result.points = static_cast<int>(points.size());
-  result.scans = scans_;
+  result.scans = scans;
   if (points.empty() || !context_)
     return result;
   const GlobalSearchContext& ctx = *context_;

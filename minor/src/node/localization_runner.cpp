@@ -111,8 +111,12 @@ void LocalizationRunner::processScan(const sensor_msgs::LaserScan& scan) {
                  t, toString(u.search.status), u.search.score, u.search.pose.x, u.search.pose.y,
                  u.search.pose.theta, u.search.second_score, u.search.second.x, u.search.second.y,
                  u.search.points, u.search.scans);
-  if (u.became_lost)
+  if (u.searched && counts_.searches_told <= kMessagesPerCause)
+    std::fprintf(stderr, "slam_offline:   %d places kept\n", u.hypotheses);
+  if (u.became_lost) {
     std::fprintf(stderr, "slam_offline: lost at %.3f s (match %.2f)\n", t, u.quality.match);
+    counts_.searches_told = 0;  // the searches of every loss are told too
+  }
   if (u.relocalized) {
     std::fprintf(stderr, "slam_offline: localized at %.3f s at (%.2f, %.2f, %.2f)\n", t, u.pose.x,
                  u.pose.y, u.pose.theta);
