@@ -84,6 +84,7 @@ struct LocalizationUpdate {
   LocalizationQuality quality;
   bool updated = false;      // the particles were updated at this scan
   bool relocalized = false;  // the pose was (re)seeded at this scan: the one allowed jump
+  bool verified = false;     // ... from a place the global searches verified
   bool became_lost = false;
   bool searched = false;  // a global search's result landed at this scan ...
   GlobalResult search;    // ... this one

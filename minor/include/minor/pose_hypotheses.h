@@ -67,8 +67,9 @@ struct PoseHypothesis {
 class PoseHypotheses {
  public:
   /// `map` must outlive this. Each hypothesis is matched at a step with
-  /// `matcher` under the odometry prior of `motion` (floored at `prior_min_xy`,
-  /// `prior_min_theta`) and the fit weighted by `match_temperature`, as the filter does.
+  /// `matcher` (the localizer's tracker: a hypothesis is refined already) under the odometry prior
+  /// of `motion` (floored at `prior_min_xy`, `prior_min_theta`) and the fit weighted by
+  /// `match_temperature`, as the filter does.
   PoseHypotheses(const OccupancyGrid& map, const HypothesisOptions& options,
                  const ScanMatcherOptions& matcher, const MotionNoise& motion, double prior_min_xy,
                  double prior_min_theta, double match_temperature);

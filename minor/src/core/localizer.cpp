@@ -61,7 +61,7 @@ Localizer::Localizer(const OccupancyGrid& map, const LocalizerOptions& options)
       pool_(std::make_unique<ThreadPool>(options.threads)),
       global_(map, options.global),
       lost_(options.quality),
-      hypotheses_(map, options.hypotheses, options.matcher, options.motion, options.prior_min_xy,
+      hypotheses_(map, options.hypotheses, options.tracker, options.motion, options.prior_min_xy,
                   options.prior_min_theta, options.match_temperature) {
   options_.particles = std::max(1, options_.particles);
 }
@@ -258,7 +258,9 @@ LocalizationUpdate Localizer::addScan(const ScanPoints& points, double stamp, co
       // against the scans until travel tells them apart.
       hypotheses_.addSearch(u.search, points.match, odom,
                             mixSeed(options_.seed ^ mixSeed(salt + 0x4C4F4F4BULL)));
-      failed_searches_ = hypotheses_.hypotheses().empty() ? failed_searches_ + 1 : 0;
+      // Only a search that finds one place by itself resets the back-off: alike
+      // places already kept are told apart by travel, not by more searches.
+      failed_searches_ = u.search.status == GlobalResult::Status::kFound ? 0 : failed_searches_ + 1;
     }
     hypotheses_.addScan(points.match, odom, mixSeed(options_.seed ^ mixSeed(salt + 0x4859ULL)));
     u.hypotheses = static_cast<int>(hypotheses_.hypotheses().size());
@@ -274,6 +276,7 @@ LocalizationUpdate Localizer::addScan(const ScanPoints& points, double stamp, co
       } else {
         seed(at, options_.seed_sigma_xy, options_.seed_sigma_theta, salt);
         u.relocalized = true;
+        u.verified = true;
       }
       failed_searches_ = 0;
     }

@@ -179,7 +179,7 @@ void LocalizationNode::handleScan(const sensor_msgs::LaserScan& scan) {
                       u.search.pose.x, u.search.pose.y, u.search.second.x, u.search.second.y);
   if (u.relocalized)
     ROS_INFO("minor: localized at (%.3f, %.3f, %.3f)%s", u.pose.x, u.pose.y, u.pose.theta,
-             u.searched ? " by the global search" : " from the initial pose");
+             u.verified ? " by the global search" : " from the initial pose");
   if (u.became_lost)
     ROS_WARN("minor: lost (the scans have not matched the map for %.1f s): searching the map",
              params_.localizer.quality.lost_after);
@@ -299,6 +299,14 @@ void LocalizationNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& sta
   status.add("scans", scans_);
   status.add("scans_without_tf", no_tf_);
   status.add("scans_rejected", rejected_);
+  // Scans the receiver did not hand on: a search must never be why.
+  const ReceiverCounts rc = receiver_->counts();
+  status.add("scans_received", rc.received);
+  status.add("scans_dropped_queue_full", rc.queue_full);
+  status.add("scans_lost_upstream", rc.lost_upstream);
+  status.add("scans_dropped_tf_wait", rc.tf_wait.total());
+  status.add("search_in_flight", localizer_->searchInFlight());
+  status.add("places_kept", localizer_->hypotheses().hypotheses().size());
   status.add("paused", receiver_->paused());
 }
 
