@@ -33,7 +33,7 @@ struct GlobalLocalizerOptions {
   /// the best already there makes the answer ambiguous (a long corridor: 0.98
   /// and more on the ACES log; a room turned half round: 0.93).
   double min_score = 0.45;
-  int candidates = 4;
+  int candidates = 3;
   double candidate_ratio = 0.8;
   double coarse_ambiguity = 0.97;
   /// Each refined on the map's own cells and scored by the matcher's fit (1 -
@@ -98,8 +98,7 @@ class GlobalSearchJob {
   GlobalResult runOn(const std::vector<Point2D>& points, int scans) const;
   std::shared_ptr<const GlobalSearchContext> context_;
   std::vector<Point2D> points_;
-  /// The newest scan alone, searched when the joined ones fit nowhere: the
-  /// odometry that joins them may be what is wrong.
+  /// The newest scan alone (when asked for), searched when the joined ones fit nowhere.
   std::vector<Point2D> newest_points_;
   int scans_ = 0;
   Pose2D odom_;
@@ -122,8 +121,10 @@ class GlobalLocalizer {
   /// Searches the whole map for the newest scan's pose, with the window's
   /// scans joined to it (in that scan's base frame, by odometry).
   GlobalResult search() const { return job().run(); }
-  /// The same search as a job to run later or elsewhere.
-  GlobalSearchJob job() const;
+  /// The same search as a job to run later or elsewhere. With `newest_alone`,
+  /// the newest scan is searched by itself when the joined ones fit nowhere
+  /// (after a loss: the odometry that joins them may be what went wrong).
+  GlobalSearchJob job(bool newest_alone = false) const;
 
   /// The joined points of the window's newest `scans` scans (all when 0) in
   /// the newest scan's base frame.

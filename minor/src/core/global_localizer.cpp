@@ -136,12 +136,12 @@ std::vector<Point2D> GlobalLocalizer::joinedPoints(int scans) const {
   return out;
 }
 
-GlobalSearchJob GlobalLocalizer::job() const {
+GlobalSearchJob GlobalLocalizer::job(bool newest_alone) const {
   GlobalSearchJob j;
   j.context_ = context_;
   j.points_ = joinedPoints();
   j.scans_ = static_cast<int>(window_.size());
-  if (j.scans_ > 1)
+  if (newest_alone && j.scans_ > 1)
     j.newest_points_ = joinedPoints(1);
   if (!window_.empty())
     j.odom_ = window_.back().odom;

@@ -239,7 +239,8 @@ LocalizationUpdate Localizer::addScan(const ScanPoints& points, double stamp, co
         global_.clearScans();
         global_.addScan(points.hits, odom);
       }
-      SearchRequest request{global_.job(), next_search_id_++};
+      // Lost, the odometry may be why: the newest scan alone is searched too.
+      SearchRequest request{global_.job(state_ == LocalizerState::kLost), next_search_id_++};
       in_flight_ = request.id;
       last_search_odom_ = odom;
       last_search_stamp_ = stamp;
