@@ -61,8 +61,8 @@ add_library(${PROJECT_NAME}_core
   src/core/occupancy_grid.cpp
   src/core/particle_filter.cpp
   src/core/pose_covariance.cpp
-  src/core/pose_hypotheses.cpp
   src/core/pose_graph.cpp
+  src/core/pose_hypotheses.cpp
   src/core/render_grid.cpp
   src/core/resampler.cpp
   src/core/scan_matcher.cpp
