@@ -45,7 +45,7 @@ double distance(const Pose2D& a, const Pose2D& b) {
 }
 
 // Three identical rooms side by side; the middle one alone has a shelf along
-// the far end of its top wall, out of the scan's 8 m from the room's left end.
+// the far end of its top wall.
 struct Offices {
   Room rooms = makeRooms(3);
   static constexpr double kOffice = 12.0;  // the middle room's origin
@@ -55,18 +55,31 @@ struct Offices {
   }
 };
 
-// From the middle room's left end, along y = -0.8, towards the shelf's end.
+// A short-sighted laser (3 m), so that the shelf comes into view only after
+// more than `verify_travel` along the path.
+constexpr double kRange = 3.0;
+
+ScanPoints shortScanAt(const SyntheticWorld& w, const Pose2D& pose, Rng* rng) {
+  ScanOptions so;
+  so.no_return_clear_range = 1.0;
+  so.match_point_spacing = 0.05;
+  ScanPoints pts;
+  convertScan(w.scan(pose, 360, -kPi, kPi / 180, 0.12, kRange, 0.01, rng), LaserMount(), so, &pts);
+  return pts;
+}
+
+// In the middle room, along y = 1.9 from its left part to the shelf's end.
 std::vector<Pose2D> officePath() {
   std::vector<Pose2D> path;
-  for (double x = Offices::kOffice - 3.3; x < Offices::kOffice + 4.2; x += 0.05)
-    path.emplace_back(x, -0.8, 0.0);
+  for (double x = Offices::kOffice - 1.8; x < Offices::kOffice + 4.3; x += 0.05)
+    path.emplace_back(x, 1.9, 0.0);
   return path;
 }
 
-// Whether the shelf is in range of a robot at `p` (its nearest point within 8 m).
+// Whether the shelf is in range of a robot at `p` (its nearest point).
 bool shelfInRange(const Pose2D& p) {
   const double sx = std::clamp(p.x, Offices::kOffice + 3.1, Offices::kOffice + 4.9);
-  return std::hypot(sx - p.x, 3.45 - p.y) < 8.0;
+  return std::hypot(sx - p.x, 3.45 - p.y) < kRange;
 }
 
 }  // namespace
@@ -80,13 +93,16 @@ TEST(PoseHypotheses, InARowOfAlikeOfficesNoPoseUntilTheFeatureIsSeenThenTheRight
   Pose2D odom(2.0, 1.0, 0.5);
   Pose2D last;
   bool first = true, localized = false, saw_several = false;
+  double travelled_unseen = 0.0;
   for (const Pose2D& truth : officePath()) {
     if (!first)
       odom = odom.compose(last.between(truth));
     first = false;
     last = truth;
     const LocalizationUpdate u =
-        loc.addScan(scanAt(offices.rooms.world, truth, &rng), stamp += 0.1, odom);
+        loc.addScan(shortScanAt(offices.rooms.world, truth, &rng), stamp += 0.1, odom);
+    debugPrint(u, loc);
+    travelled_unseen += shelfInRange(truth) ? 0.0 : 0.05;
     saw_several = saw_several || u.hypotheses > 1;
     if (!shelfInRange(truth)) {
       EXPECT_FALSE(u.has_pose) << "a pose at x = " << truth.x << " before the shelf was in range";
@@ -96,6 +112,9 @@ TEST(PoseHypotheses, InARowOfAlikeOfficesNoPoseUntilTheFeatureIsSeenThenTheRight
       EXPECT_LT(distance(u.pose, truth), 0.1) << "at x = " << truth.x << ": the wrong office";
     }
   }
+  // The test means something only if the shelf stays out of view for longer
+  // than the travel that verifies a place.
+  EXPECT_GT(travelled_unseen, testOptions().hypotheses.verify_travel);
   EXPECT_TRUE(saw_several) << "the alike offices were never kept side by side";
   EXPECT_TRUE(localized) << "never localized, although the shelf was seen";
   EXPECT_EQ(loc.relocalizations(), 0u);
