@@ -62,6 +62,7 @@ add_library(${PROJECT_NAME}_core
   src/core/particle_filter.cpp
   src/core/pose_covariance.cpp
   src/core/pose_graph.cpp
+  src/core/pose_hypotheses.cpp
   src/core/render_grid.cpp
   src/core/resampler.cpp
   src/core/resume_localization.cpp
