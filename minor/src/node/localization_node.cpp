@@ -10,6 +10,7 @@
 #include <tf2/exceptions.h>
 
 #include "msg_conversion.h"
+#include "scan_processor.h"
 
 namespace minor {
 
@@ -71,8 +72,6 @@ LocalizationNode::LocalizationNode(ros::NodeHandle nh, ros::NodeHandle pnh, cons
   global_srv_ = nh_.advertiseService("global_localization",
                                      &LocalizationNode::globalLocalizationService, this);
   pause_srv_ = pnh_.advertiseService("pause", &LocalizationNode::pauseService, this);
-  tf_timer_ = nh_.createWallTimer(ros::WallDuration(node_.transform_publish_period),
-                                  &LocalizationNode::publishTransform, this);
   diagnostics_.setHardwareID("none");
   diagnostics_.add("localization", this, &LocalizationNode::diagnose);
   diag_timer_ = nh_.createWallTimer(ros::WallDuration(1.0),
@@ -84,6 +83,8 @@ LocalizationNode::LocalizationNode(ros::NodeHandle nh, ros::NodeHandle pnh, cons
                                              });
   worker_ = std::thread([this] { processLoop(); });
   searcher_ = std::thread([this] { searchLoop(); });
+  tf_thread_ = std::make_unique<PeriodicThread>(node_.transform_publish_period,
+                                                [this] { publishTransform(); });
   ROS_INFO("minor: localizing in %s (%d x %d cells of %.3f m, from the %s), %s",
            params_.map.c_str(), map_.occupancy.width, map_.occupancy.height,
            map_.occupancy.resolution, map_.source == "minorgrid" ? "lossless grid" : "image",
@@ -91,6 +92,7 @@ LocalizationNode::LocalizationNode(ros::NodeHandle nh, ros::NodeHandle pnh, cons
 }
 
 LocalizationNode::~LocalizationNode() {
+  tf_thread_->stop();
   receiver_->stop();
   if (worker_.joinable())
     worker_.join();
@@ -146,8 +148,11 @@ void LocalizationNode::handleScan(const sensor_msgs::LaserScan& scan) {
       return;
     }
     ScanPoints points;
+    // Deskewed as mapping deskews: a robot turning at 1.5 rad/s turns 0.3 rad in an
+    // LDS-01 sweep, which the matcher would otherwise read as a heading error.
     const ScanStatus status = convertScan(
-        fromMsg(scan), mountFromTransform(base_to_laser.transform), node_.slam.scan, &points);
+        fromMsg(scan), mountFromTransform(base_to_laser.transform), node_.slam.scan, &points,
+        sweepMotion(scan, tf_buffer_, node_.odom_frame, base_frame_, odom, node_.slam));
     if (status != ScanStatus::kOk) {
       ++rejected_;
       ROS_WARN_THROTTLE(5.0, "minor: scan rejected: %s (frame '%s', %zu ranges); skipped",
@@ -263,7 +268,7 @@ bool LocalizationNode::pauseService(std_srvs::SetBool::Request& req,
   return true;
 }
 
-void LocalizationNode::publishTransform(const ros::WallTimerEvent&) {
+void LocalizationNode::publishTransform() {
   geometry_msgs::TransformStamped t;
   {
     std::lock_guard<std::mutex> lock(pose_mutex_);

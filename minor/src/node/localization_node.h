@@ -7,10 +7,10 @@
 // Threads: scans arrive through a ScanReceiver and are localized on the
 // processing thread; a global search runs on the search thread, over a
 // snapshot of the scans it needs, and hands its result back to the localizer
-// (so that no scan waits for a search); the tf timer, services and diagnostics
-// run on the main spinner. localizer_ and its inputs are guarded by
-// state_mutex_, the published map->odom by pose_mutex_, the search waiting to
-// run by search_mutex_.
+// (so that no scan waits for a search); map->odom is published by a
+// PeriodicThread, services and diagnostics run on the main queue. localizer_ and its inputs are
+// guarded by state_mutex_, the published map->odom by pose_mutex_, the search waiting to run by
+// search_mutex_.
 #pragma once
 
 #include <condition_variable>
@@ -32,6 +32,7 @@
 #include "localization_params.h"
 #include "minor/fixed_map.h"
 #include "minor/localizer.h"
+#include "queue_thread.h"
 #include "scan_receiver.h"
 
 namespace minor {
@@ -50,7 +51,7 @@ class LocalizationNode {
   void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg);
   bool globalLocalizationService(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   bool pauseService(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
-  void publishTransform(const ros::WallTimerEvent&);
+  void publishTransform();  // tf thread
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   ros::NodeHandle nh_, pnh_;
@@ -80,8 +81,9 @@ class LocalizationNode {
   ros::Publisher map_pub_, pose_pub_, particles_pub_, quality_pub_;
   ros::Subscriber initial_pose_sub_;
   ros::ServiceServer global_srv_, pause_srv_;
-  ros::WallTimer tf_timer_, diag_timer_;
+  ros::WallTimer diag_timer_;
   diagnostic_updater::Updater diagnostics_;
+  std::unique_ptr<PeriodicThread> tf_thread_;  // map->odom every transform_publish_period
 };
 
 }  // namespace minor

@@ -8,6 +8,7 @@
 #include "gmapping_names.h"
 #include "localization_node.h"
 #include "map_files.h"
+#include "queue_thread.h"
 
 int main(int argc, char** argv) {
   setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -41,6 +42,6 @@ int main(int argc, char** argv) {
     return 1;
   }
   minor::LocalizationNode localization(nh, pnh, node, params, std::move(map));
-  ros::spin();
+  minor::spinGlobalQueue();
   return 0;
 }

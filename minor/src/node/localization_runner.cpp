@@ -91,8 +91,10 @@ void LocalizationRunner::processScan(const sensor_msgs::LaserScan& scan) {
     return;
   }
   ScanPoints points;
-  const ScanStatus status = convertScan(fromMsg(scan), mountFromTransform(base_to_laser.transform),
-                                        params_.slam.scan, &points);
+  // Deskewed as mapping deskews (the live node does the same).
+  const ScanStatus status = convertScan(
+      fromMsg(scan), mountFromTransform(base_to_laser.transform), params_.slam.scan, &points,
+      sweepMotion(scan, tf_, params_.odom_frame, params_.base_frame, odom, params_.slam));
   if (status != ScanStatus::kOk) {
     if (++counts_.rejected <= kMessagesPerCause)
       std::cerr << "slam_offline: scan rejected: " << toString(status) << "\n";

@@ -103,31 +103,6 @@ ros::Time ScanProcessor::sweepEnd(const sensor_msgs::LaserScan& scan) {
   return scan.header.stamp + ros::Duration(span > 0.0 && span < 1.0 ? span : 0.0);
 }
 
-Pose2D ScanProcessor::sweepMotion(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf,
-                                  const std::optional<Pose2D>& odom) const {
-  const ros::Time end = sweepEnd(scan);
-  if (end == scan.header.stamp)
-    return Pose2D();
-  // Only odometry deskews: deskewing with the filter's own velocity estimate feeds
-  // its errors back into the next scan and oscillates.
-  if (!odom)
-    return Pose2D();
-  try {
-    const Pose2D at_end = poseFromTransform(
-        tf.lookupTransform(params_.odom_frame, params_.base_frame, end).transform);
-    const Pose2D sweep = odom->between(at_end);
-    // Odometry that jumps during the sweep would spread the scan along the jump:
-    // the same plausibility as between scans (the jump itself is caught there).
-    const double dt = (end - scan.header.stamp).toSec();
-    if (std::hypot(sweep.x, sweep.y) > params_.slam.max_odom_speed * dt + kSweepSlackXy ||
-        std::abs(sweep.theta) > params_.slam.max_odom_turn_rate * dt + kSweepSlackTheta)
-      return Pose2D();
-    return sweep;
-  } catch (const tf2::TransformException&) {
-    return Pose2D();  // odometry not there yet for the sweep's end
-  }
-}
-
 ScanProcessor::Outcome ScanProcessor::startOver(const sensor_msgs::LaserScan& scan,
                                                 const tf2::BufferCore& tf, double back) {
   const std::string jump =
@@ -235,9 +210,12 @@ ScanProcessor::Outcome ScanProcessor::processInOrder(const sensor_msgs::LaserSca
   }
 
   ScanInput input{stamp, {}, odom};
-  const ScanStatus status =
-      convertScan(fields, mountFromTransform(base_to_laser.transform), params_.slam.scan,
-                  &input.points, sweepMotion(scan, tf, odom));
+  const ScanStatus status = convertScan(
+      fields, mountFromTransform(base_to_laser.transform), params_.slam.scan, &input.points,
+      odom ? sweepMotion(scan, tf, params_.odom_frame, params_.base_frame, *odom,
+                         params_.slam)
+           : Pose2D());  // only odometry deskews: the filter's own velocity
+                         // feeds its errors back into the next scan
   if (status != ScanStatus::kOk) {
     ++counts_.rejected;
     message_ = std::string("scan rejected: ") + toString(status);
@@ -274,6 +252,28 @@ ScanProcessor::Outcome ScanProcessor::mapped(Mapper::Outcome outcome) {
     }
   }
   return Outcome::kProcessed;
+}
+
+Pose2D sweepMotion(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf,
+                   const std::string& odom_frame, const std::string& base_frame,
+                   const Pose2D& odom_at_stamp, const SlamOptions& slam) {
+  const ros::Time end = ScanProcessor::sweepEnd(scan);
+  if (end == scan.header.stamp)
+    return Pose2D();
+  try {
+    const Pose2D at_end =
+        poseFromTransform(tf.lookupTransform(odom_frame, base_frame, end).transform);
+    const Pose2D sweep = odom_at_stamp.between(at_end);
+    // Odometry that jumps during the sweep would spread the scan along the jump:
+    // the same plausibility as between scans (the jump itself is caught there).
+    const double dt = (end - scan.header.stamp).toSec();
+    if (std::hypot(sweep.x, sweep.y) > slam.max_odom_speed * dt + kSweepSlackXy ||
+        std::abs(sweep.theta) > slam.max_odom_turn_rate * dt + kSweepSlackTheta)
+      return Pose2D();
+    return sweep;
+  } catch (const tf2::TransformException&) {
+    return Pose2D();  // odometry not there yet for the sweep's end
+  }
 }
 
 }  // namespace minor

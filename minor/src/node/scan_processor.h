@@ -102,8 +102,6 @@ class ScanProcessor {
   Outcome mapped(Mapper::Outcome outcome);
   /// The resume's robot was just placed: restores the mapper there and maps the held scans.
   Outcome mapHeldScans();
-  Pose2D sweepMotion(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf,
-                     const std::optional<Pose2D>& odom) const;
 
   NodeParams params_;
   Mode mode_;
@@ -126,5 +124,14 @@ std::optional<std::string> baseFrameFallback(const tf2::BufferCore& tf,
 
 /// True when `ancestor` is `frame` or above it in the tf tree.
 bool isAncestor(const tf2::BufferCore& tf, const std::string& ancestor, const std::string& frame);
+
+/// The base's motion over a scan's sweep by odometry: from `odom_at_stamp` (the
+/// base in `odom_frame` at the stamp) to the base at the sweep's end, in the base
+/// frame at the stamp. Identity when the scan has no timing, tf has no odometry for
+/// the sweep's end yet, or the odometry moves faster than `slam`'s max_odom_speed /
+/// max_odom_turn_rate allow. Mapping and localization deskew with it alike.
+Pose2D sweepMotion(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf,
+                   const std::string& odom_frame, const std::string& base_frame,
+                   const Pose2D& odom_at_stamp, const SlamOptions& slam);
 
 }  // namespace minor
