@@ -15,18 +15,28 @@ MatchGrid::MatchGrid(const OccupancyGrid& grid, int levels) : resolution_(grid.r
     base.width = bx1 - bx0 + 1;
     base.height = by1 - by0 + 1;
     base.cells.assign(static_cast<size_t>(base.width) * base.height, 0);
-    for (int y = by0; y <= by1; ++y)
-      for (int x = bx0; x <= bx1; ++x)
-        if (grid.observed(x, y)) {
+    // Tile by tile (the bounds are whole tiles): a tile never written is all zeros.
+    for (int ty = by0; ty <= by1; ty += kTileSize)
+      for (int tx = bx0; tx <= bx1; tx += kTileSize) {
+        const Tile* t = grid.tile(tx, ty);
+        if (!t)
+          continue;
+        for (int c = 0; c < kTileCells; ++c) {
+          if (!((t->observed[c >> 6] >> (c & 63)) & 1U))
+            continue;
           // Darker than unknown is evidence of an obstacle; free and unknown are not.
-          const int v = (static_cast<int>(kCellUnknown) - grid.value(x, y)) / 128;
-          base.cells[static_cast<size_t>(y - by0) * base.width + (x - bx0)] =
+          const int v = (static_cast<int>(kCellUnknown) - t->cells[c]) / 128;
+          const int x = tx + (c & kTileMask) - bx0, y = ty + (c >> kTileBits) - by0;
+          base.cells[static_cast<size_t>(y) * base.width + x] =
               static_cast<uint8_t>(std::clamp(v, 0, 255));
         }
+      }
   }
   levels_.push_back(std::move(base));
   // Level h holds the maximum over the 2^h x 2^h cells starting at each cell:
-  // the maximum of four cells of level h - 1, 2^(h-1) apart.
+  // the maximum of four cells of level h - 1, 2^(h-1) apart, taken as two
+  // passes of two (along rows, then along columns) over whole rows at a time.
+  std::vector<uint8_t> rows;
   for (int h = 1; h < levels; ++h) {
     const Level& prev = levels_.back();
     const int half = 1 << (h - 1);
@@ -35,21 +45,28 @@ MatchGrid::MatchGrid(const OccupancyGrid& grid, int levels) : resolution_(grid.r
     l.y0 = prev.y0 - half;
     l.width = prev.width + half;
     l.height = prev.height + half;
-    l.cells.resize(static_cast<size_t>(l.width) * l.height);
-    auto prevAt = [&](int cx, int cy) -> uint8_t {
-      const int x = cx - prev.x0, y = cy - prev.y0;
-      if (static_cast<unsigned>(x) >= static_cast<unsigned>(prev.width) ||
-          static_cast<unsigned>(y) >= static_cast<unsigned>(prev.height))
-        return 0;
-      return prev.cells[static_cast<size_t>(y) * prev.width + x];
-    };
-    for (int y = 0; y < l.height; ++y)
-      for (int x = 0; x < l.width; ++x) {
-        const int cx = x + l.x0, cy = y + l.y0;
-        l.cells[static_cast<size_t>(y) * l.width + x] =
-            std::max(std::max(prevAt(cx, cy), prevAt(cx + half, cy)),
-                     std::max(prevAt(cx, cy + half), prevAt(cx + half, cy + half)));
-      }
+    const size_t w = static_cast<size_t>(l.width), pw = static_cast<size_t>(prev.width);
+    // rows[y][x]: the maximum of prev's cells x - half and x of its row y (0 outside).
+    rows.assign(w * static_cast<size_t>(prev.height), 0);
+    for (int y = 0; y < prev.height; ++y) {
+      const uint8_t* src = prev.cells.data() + static_cast<size_t>(y) * pw;
+      uint8_t* dst = rows.data() + static_cast<size_t>(y) * w;
+      std::copy(src, src + pw, dst);
+      for (size_t x = 0; x < pw; ++x)
+        dst[x + half] = std::max(dst[x + half], src[x]);
+    }
+    // l's row y: the maximum of rows y - half and y (0 outside).
+    l.cells.assign(w * static_cast<size_t>(l.height), 0);
+    for (int y = 0; y < prev.height; ++y) {
+      const uint8_t* src = rows.data() + static_cast<size_t>(y) * w;
+      std::copy(src, src + w, l.cells.data() + static_cast<size_t>(y) * w);
+    }
+    for (int y = 0; y < prev.height; ++y) {
+      const uint8_t* src = rows.data() + static_cast<size_t>(y) * w;
+      uint8_t* dst = l.cells.data() + static_cast<size_t>(y + half) * w;
+      for (size_t x = 0; x < w; ++x)
+        dst[x] = std::max(dst[x], src[x]);
+    }
     levels_.push_back(std::move(l));
   }
 }

@@ -1,7 +1,9 @@
 // The branch-and-bound window search on synthetic grids.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "match_pattern.h"
 #include "minor/branch_and_bound.h"
@@ -27,6 +29,43 @@ TEST(MatchGrid, LevelsHoldTheMaximumOfTheirBlock) {
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 8; ++x)
       EXPECT_EQ(m.at(2, x, y), (x >= 2 && x <= 5 && y >= 2 && y <= 5) ? 255 : 0) << x << " " << y;
+}
+
+// Over a grid of several tiles on both sides of the origin, with cells of every
+// shade: each level's every cell, to beyond the grid's edges, is the maximum of
+// its block of the base level, and the base level is each cell's darkness.
+TEST(MatchGrid, EveryLevelIsTheMaximumOfItsBlockAcrossTiles) {
+  OccupancyGrid g(0.05);
+  uint64_t state = 12345;
+  auto next = [&state]() {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<int>(state >> 33);
+  };
+  for (int k = 0; k < 3000; ++k) {
+    const int x = next() % 200 - 90, y = next() % 150 - 70;
+    *g.mutableCell(x, y) = static_cast<uint16_t>(next() % (kCellUnknown + 1));
+  }
+  const int levels = 6;
+  const MatchGrid m(g, levels);
+  ASSERT_EQ(m.levels(), levels);
+  int x0, y0, x1, y1;
+  ASSERT_TRUE(g.bounds(&x0, &y0, &x1, &y1));
+  for (int y = y0 - 2; y <= y1 + 2; ++y)
+    for (int x = x0 - 2; x <= x1 + 2; ++x) {
+      const int v = g.observed(x, y) ? (kCellUnknown - g.value(x, y)) / 128 : 0;
+      ASSERT_EQ(m.at(0, x, y), std::clamp(v, 0, 255)) << x << " " << y;
+    }
+  for (int h = 1; h < levels; ++h) {
+    const int side = 1 << h;
+    for (int y = y0 - side - 1; y <= y1 + 1; y += 3)
+      for (int x = x0 - side - 1; x <= x1 + 1; x += 3) {
+        int best = 0;
+        for (int dy = 0; dy < side; ++dy)
+          for (int dx = 0; dx < side; ++dx)
+            best = std::max(best, static_cast<int>(m.at(0, x + dx, y + dy)));
+        ASSERT_EQ(m.at(h, x, y), best) << h << ": " << x << " " << y;
+      }
+  }
 }
 
 // A scan 0.3 m and 5 degrees from where the window is centred is found where it
