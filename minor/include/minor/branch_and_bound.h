@@ -22,22 +22,26 @@ class MatchGrid {
 
   int levels() const { return static_cast<int>(levels_.size()); }
   double resolution() const { return resolution_; }
-  /// Level h at cell (cx, cy); 0 outside the grid.
-  uint8_t at(int h, int cx, int cy) const {
-    const Level& l = levels_[static_cast<size_t>(h)];
-    const int x = cx - l.x0, y = cy - l.y0;
-    if (static_cast<unsigned>(x) >= static_cast<unsigned>(l.width) ||
-        static_cast<unsigned>(y) >= static_cast<unsigned>(l.height))
-      return 0;
-    return l.cells[static_cast<size_t>(y) * l.width + x];
-  }
-  size_t bytes() const;
-
- private:
+  /// One level: cells [x0, x0 + width) x [y0, y0 + height), row by row.
   struct Level {
     int x0 = 0, y0 = 0, width = 0, height = 0;  // cells
     std::vector<uint8_t> cells;
+    /// At cell (cx, cy); 0 outside.
+    uint8_t at(int cx, int cy) const {
+      const int x = cx - x0, y = cy - y0;
+      if (static_cast<unsigned>(x) >= static_cast<unsigned>(width) ||
+          static_cast<unsigned>(y) >= static_cast<unsigned>(height))
+        return 0;
+      return cells[static_cast<size_t>(y) * width + x];
+    }
   };
+
+  /// Level h at cell (cx, cy); 0 outside the grid.
+  uint8_t at(int h, int cx, int cy) const { return levels_[static_cast<size_t>(h)].at(cx, cy); }
+  const Level& level(int h) const { return levels_[static_cast<size_t>(h)]; }
+  size_t bytes() const;
+
+ private:
   double resolution_;
   std::vector<Level> levels_;
 };

@@ -99,10 +99,20 @@ struct Search {
 
   double score(int h, const Candidate& c) {
     ++evaluated;
+    // The level's frame and the candidate's offset folded once, out of the loop.
+    const MatchGrid::Level& l = grid.level(h);
+    const int ox = c.dx - l.x0, oy = c.dy - l.y0;
+    const unsigned w = static_cast<unsigned>(l.width), ht = static_cast<unsigned>(l.height);
+    const uint8_t* cells = l.cells.data();
+    const std::vector<std::pair<int, int>>& cs = scans[static_cast<size_t>(c.angle)];
     long sum = 0;
-    for (const auto& p : scans[static_cast<size_t>(c.angle)])
-      sum += grid.at(h, p.first + c.dx, p.second + c.dy);
-    return static_cast<double>(sum) / (255.0 * static_cast<double>(scans[c.angle].size()));
+    for (const auto& p : cs) {
+      const unsigned x = static_cast<unsigned>(p.first + ox),
+                     y = static_cast<unsigned>(p.second + oy);
+      if (x < w && y < ht)
+        sum += cells[static_cast<size_t>(y) * w + x];
+    }
+    return static_cast<double>(sum) / (255.0 * static_cast<double>(cs.size()));
   }
 
   bool excluded(const Candidate& c) const {

@@ -40,6 +40,7 @@ void fillLikelihoodField(const RenderGrid& reach, double resolution, OccupancyGr
   for (int d2 = 0; d2 <= 2 * radius * radius; ++d2)
     profile.push_back(static_cast<uint16_t>(
         std::lround(static_cast<double>(kCellUnknown) * (1.0 - std::exp(-d2 * inv2s2)))));
+  OccupancyGrid::WriteCursor cursor;  // a hit's disk lies mostly in one tile
   reach.forEachTile([&](int tx, int ty) {
     for (int c = 0; c < kTileCells; ++c) {
       const int cx = (tx << kTileBits) | (c & kTileMask), cy = (ty << kTileBits) | (c >> kTileBits);
@@ -50,7 +51,7 @@ void fillLikelihoodField(const RenderGrid& reach, double resolution, OccupancyGr
           const int d2 = dx * dx + dy * dy;
           if (d2 > radius * radius)
             continue;
-          uint16_t* v = field->mutableCell(cx + dx, cy + dy);
+          uint16_t* v = field->mutableCell(cx + dx, cy + dy, &cursor);
           *v = std::min(*v, profile[static_cast<size_t>(d2)]);
         }
     }
