@@ -25,6 +25,7 @@ resample_threshold: 0.5
 weight_temperature: 7
 match_temperature: 7
 match_prior: true
+odom_fusion: false
 prior_min_xy: 0.1
 prior_min_theta: 0.1
 odom_alpha1: 0.1

@@ -65,10 +65,27 @@ MatchResult matchScan(const OccupancyGrid& grid, const std::vector<Point2D>& poi
 
 /// How sharply the scan pins the pose: the Hessian (row-major 3x3, in x, y,
 /// theta of the map frame) of the match cost, fit_weight * normalised fit plus
-/// the prior's cost if there is one, by central differences of one cell and
-/// `step_theta`. An information matrix for a pose graph, once made positive.
+/// the prior's cost if there is one, by central differences of `step_xy` (0:
+/// one cell) and `step_theta`. An information matrix for a pose graph, once
+/// made positive. Only meaningful at the bottom of the match's valley: TinySLAM's
+/// V-shaped holes are straight on their flanks, so a few centimetres off the
+/// curvature across a wall, and with it the heading's, nearly vanishes.
 std::array<double, 9> matchHessian(const OccupancyGrid& grid, const std::vector<Point2D>& points,
                                    const Pose2D& pose, double fit_weight, const MatchPrior* prior,
-                                   double step_theta = 0.01);
+                                   double step_theta = 0.01, double step_xy = 0.0);
+
+/// How the scan's end points pin the pose, from how their map values change when
+/// the pose moves: Q(d), the mean over points of the squared one-sided change of a
+/// point's value for a displacement +-d of (x, y, theta), is d^T M d when the
+/// values rise linearly away from each wall; M (row-major 3x3, times fit_weight)
+/// follows by polarisation over the axes, their sums and differences, with steps
+/// of `step` (0: one cell) in x and y and step / 1 m in heading. Unlike
+/// matchHessian, whose finite differences of the saturating V-shaped holes are
+/// not rotation-covariant (a featureless corridor at 0.5 rad across the grid
+/// measured 365 along against 539 across), its weakest direction is along a
+/// corridor whichever way the corridor runs.
+std::array<double, 9> matchSecantInformation(const OccupancyGrid& grid,
+                                             const std::vector<Point2D>& points, const Pose2D& pose,
+                                             double fit_weight, double step = 0.0);
 
 }  // namespace minor

@@ -28,6 +28,10 @@ struct ScanFit {
 ScanFit scoreScan(const OccupancyGrid& grid, const std::vector<Point2D>& points,
                   const Pose2D& pose);
 
+/// The map's value at a map-frame point as the fit sees it (bilinear between cell
+/// centres), normalised: 0 occupied, 1 free.
+double interpolatedValue(const OccupancyGrid& grid, double x, double y);
+
 /// The same on the grid's coarse level (see OccupancyGrid::coarseValue), using
 /// every `stride`-th point: a smooth, wide-basined fit for a first, rough search.
 ScanFit scoreScanCoarse(const OccupancyGrid& grid, const std::vector<Point2D>& points,

@@ -22,6 +22,7 @@ void forEachOption(Options& o, Visit&& v) {
   v("prior_min_xy", o.prior_min_xy);
   v("prior_min_theta", o.prior_min_theta);
   v("match_prior", o.match_prior);
+  v("odom_fusion", o.odom_fusion);
   v("use_odom", o.use_odom);
   v("predict_motion", o.predict_motion);
   v("seed", o.seed);

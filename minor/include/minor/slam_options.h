@@ -46,6 +46,11 @@ struct SlamOptions {
   /// With odometry, the hill climbing maximises the posterior (fit plus the
   /// motion prior above) rather than the fit alone (the report's Algorithm 4).
   bool match_prior = true;
+  /// With odometry, a match's component along a direction its scan leaves free
+  /// (a featureless corridor) is taken from the odometry prediction; elsewhere
+  /// the match stands (see odometry_fusion.h). Off by default: not yet measured
+  /// on the real logs in this form.
+  bool odom_fusion = false;
   /// With odometry, motion noise is sampled from `motion`; without, every particle
   /// starts its search where it was.
   bool use_odom = true;

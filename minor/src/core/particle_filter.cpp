@@ -6,6 +6,7 @@
 
 #include "minor/map_update.h"
 #include "minor/motion_model.h"
+#include "minor/odometry_fusion.h"
 #include "minor/pose_covariance.h"
 #include "minor/resampler.h"
 #include "minor/scan_matcher.h"
@@ -124,8 +125,20 @@ UpdateResult ParticleFilter::addPoints(const ScanPoints& points, double stamp,
       prior = motionPrior(p.pose.compose(*delta), *delta);
       prior->fit_weight = static_cast<double>(points.match.size()) / options_.match_temperature;
     }
-    const MatchResult m = matchScan(p.map, points.match, start, options_.matcher, &rng,
-                                    prior && options_.match_prior ? &*prior : nullptr);
+    MatchResult m = matchScan(p.map, points.match, start, options_.matcher, &rng,
+                              prior && options_.match_prior ? &*prior : nullptr);
+    if (prior && options_.odom_fusion && m.fit.valid()) {
+      // Along a direction the scan leaves free, odometry decides.
+      const OdometryFusionOptions fusion;
+      const Pose2D fused = fuseFreeDirection(
+          m.pose,
+          matchSecantInformation(p.map, points.match, m.pose, prior->fit_weight, fusion.step),
+          prior->mean, fusion);
+      if (fused.x != m.pose.x || fused.y != m.pose.y) {
+        m.pose = fused;
+        m.fit = scoreScan(p.map, points.match, m.pose);
+      }
+    }
     // log w += -n * fit / T - |match - prediction|^2 / (2 sigma^2)
     double lw = p.log_weight;
     if (m.fit.valid())

@@ -1,6 +1,7 @@
 #include "minor/scan_matcher.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace minor {
@@ -133,8 +134,9 @@ MatchResult matchScan(const OccupancyGrid& grid, const std::vector<Point2D>& poi
 
 std::array<double, 9> matchHessian(const OccupancyGrid& grid, const std::vector<Point2D>& points,
                                    const Pose2D& pose, double fit_weight, const MatchPrior* prior,
-                                   double step_theta) {
-  const double h[3] = {grid.resolution(), grid.resolution(), step_theta};
+                                   double step_theta, double step_xy) {
+  const double xy = step_xy > 0.0 ? step_xy : grid.resolution();
+  const double h[3] = {xy, xy, step_theta};
   auto cost = [&](const double d[3]) {
     const Pose2D p(pose.x + d[0], pose.y + d[1], normalizeAngle(pose.theta + d[2]));
     const ScanFit fit = scoreScan(grid, points, p);
@@ -159,6 +161,57 @@ std::array<double, 9> matchHessian(const OccupancyGrid& grid, const std::vector<
       out[i * 3 + j] = out[j * 3 + i] =
           (cost(pp) + cost(mm) - cost(pm) - cost(mp)) / (4.0 * h[i] * h[j]);
     }
+  return out;
+}
+
+std::array<double, 9> matchSecantInformation(const OccupancyGrid& grid,
+                                             const std::vector<Point2D>& points, const Pose2D& pose,
+                                             double fit_weight, double step) {
+  std::array<double, 9> out{};
+  if (points.empty())
+    return out;
+  const double h = step > 0.0 ? step : grid.resolution();
+  // The heading's step moves a point 1 m away by h.
+  const double steps[3] = {h, h, h};  // m, m, rad
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  // Pose displacements: the three axes and their pairwise sums and differences.
+  // Q(d), the mean squared change of a point's value when the pose moves by +-d,
+  // is d^T M d for a map whose values rise linearly away from each wall
+  // (k |d . n| per point), so M follows from Q by polarisation. At the bottom
+  // of a V both one-sided changes are large across the wall and small along it.
+  double q_axis[3] = {0, 0, 0}, q_sum[3][3] = {}, q_diff[3][3] = {};
+  for (const Point2D& p : points) {
+    const double rx = c * p.x - s * p.y, ry = s * p.x + c * p.y;
+    const double x = pose.x + rx, y = pose.y + ry;
+    const double v0 = interpolatedValue(grid, x, y);
+    // A displacement (dx, dy, dtheta) moves the point by (dx - ry dt, dy + rx dt).
+    auto q = [&](const double d[3]) {
+      const double mx = d[0] - ry * d[2], my = d[1] + rx * d[2];
+      const double a = interpolatedValue(grid, x + mx, y + my) - v0;
+      const double b = interpolatedValue(grid, x - mx, y - my) - v0;
+      return 0.5 * (a * a + b * b);
+    };
+    for (int i = 0; i < 3; ++i) {
+      double d[3] = {0, 0, 0};
+      d[i] = steps[i];
+      q_axis[i] += q(d);
+      for (int j = i + 1; j < 3; ++j) {
+        double dp[3] = {0, 0, 0}, dm[3] = {0, 0, 0};
+        dp[i] = dm[i] = steps[i];
+        dp[j] = steps[j];
+        dm[j] = -steps[j];
+        q_sum[i][j] += q(dp);
+        q_diff[i][j] += q(dm);
+      }
+    }
+  }
+  const double scale = fit_weight / static_cast<double>(points.size());
+  for (int i = 0; i < 3; ++i) {
+    out[i * 3 + i] = scale * q_axis[i] / (steps[i] * steps[i]);
+    for (int j = i + 1; j < 3; ++j)
+      out[i * 3 + j] = out[j * 3 + i] =
+          scale * (q_sum[i][j] - q_diff[i][j]) / (4.0 * steps[i] * steps[j]);
+  }
   return out;
 }
 

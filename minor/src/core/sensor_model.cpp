@@ -100,6 +100,15 @@ ScanFit scoreScan(const OccupancyGrid& grid, const std::vector<Point2D>& points,
   return score<false>(grid, points, pose, 1);
 }
 
+double interpolatedValue(const OccupancyGrid& grid, double x, double y) {
+  const double inv = grid.inverseResolution() * kScale;
+  const double off = static_cast<double>(kFloorOffset) - 0.5 * kScale;
+  const int64_t gx = static_cast<int64_t>(x * inv + off) - kFloorOffset;
+  const int64_t gy = static_cast<int64_t>(y * inv + off) - kFloorOffset;
+  return static_cast<double>(interpolated(grid, gx, gy)) /
+         (static_cast<double>(kOne * kOne) * kCellFree);
+}
+
 ScanFit scoreScanCoarse(const OccupancyGrid& grid, const std::vector<Point2D>& points,
                         const Pose2D& pose, int stride) {
   return score<true>(grid, points, pose, stride < 1 ? 1 : stride);

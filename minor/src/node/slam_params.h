@@ -104,6 +104,9 @@ void visitParams(NodeParams& p, F&& f) {
     "the climb's fit against the motion prior: n * fit / T + prior (lower: fit pulls harder)");
   f("match_prior", s.match_prior, "", kAny,
     "with odometry, climb to the posterior (fit + motion prior); false: the fit alone");
+  f("odom_fusion", s.odom_fusion, "", kAny,
+    "with odometry, along a direction the scan leaves free (a featureless corridor) odometry "
+    "decides");
   f("prior_min_xy", s.prior_min_xy, "m", positive(100.0),
     "motion prior: a match this far from the odometry prediction costs 1/2 (at least)");
   f("prior_min_theta", s.prior_min_theta, "rad", positive(kPi), "the same for the heading");
