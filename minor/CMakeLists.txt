@@ -58,8 +58,8 @@ add_library(${PROJECT_NAME}_core
   src/core/map_update.cpp
   src/core/mapper.cpp
   src/core/motion_model.cpp
-  src/core/odometry_fusion.cpp
   src/core/occupancy_grid.cpp
+  src/core/odometry_fusion.cpp
   src/core/particle_filter.cpp
   src/core/pose_covariance.cpp
   src/core/pose_graph.cpp
