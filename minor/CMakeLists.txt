@@ -44,6 +44,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}_core
   src/core/atomic_file.cpp
   src/core/branch_and_bound.cpp
+  src/core/corrected_grid.cpp
   src/core/crc32.cpp
   src/core/dense_trajectory.cpp
   src/core/fixed_map.cpp

@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "minor/corrected_grid.h"
 #include "minor/loop_closer.h"
 #include "minor/particle_filter.h"
 #include "minor/slam_options.h"
@@ -60,6 +61,23 @@ class LoopBackEnd {
   std::vector<LoopClosure> closures() const;
   /// Live: searches whose result came later than apply_delay updates.
   size_t late() const;
+  /// Scans written into the matching grid for the filter's corrections, all
+  /// together (each correction rewrites only where scans moved).
+  size_t rewrittenScans() const;
+
+  /// Live: a search's result is due (its apply_delay updates have passed) and
+  /// not ready. The filter must not be updated until it is (the Mapper holds
+  /// the scans back): the result then lands at the update it was due, exactly
+  /// where an offline run applies it, whatever the machine's speed.
+  bool waiting() const;
+  /// A result is due and not applied yet (ready or not): afterUpdate() at the
+  /// same update applies it once it is ready.
+  bool resultDue() const;
+  /// Blocks until waiting() is false.
+  void awaitResult();
+  /// For tests: the worker sleeps this long (s) before handing each result
+  /// over, as on a loaded machine.
+  void delayResults(double seconds);
 
  private:
   struct Job {
@@ -78,6 +96,7 @@ class LoopBackEnd {
     bool correct = false;    // the filter should adopt `poses` and `grid`
     std::vector<Pose2D> poses;
     OccupancyGrid grid;
+    size_t rewritten = 0;  // scans written into `grid` for it
   };
 
   std::vector<LoopNode> snapshot(const ParticleFilter& filter,
@@ -88,7 +107,9 @@ class LoopBackEnd {
 
   SlamOptions options_;
   bool wait_;
-  LoopCloser closer_;  // the worker's own
+  LoopCloser closer_;        // the worker's own
+  CorrectedGrid corrected_;  // the worker's own: the matching grid of the last correction
+  unsigned corrected_generation_ = 0;
 
   mutable std::mutex mutex_;
   std::condition_variable cv_;
@@ -96,11 +117,14 @@ class LoopBackEnd {
   std::optional<Outcome> outcome_;  // waiting to be applied
   bool busy_ = false, stop_ = false;
   std::optional<size_t> in_flight_;  // the update of the search not applied yet
+  bool overdue_ = false;             // its result was due and not ready (live)
+  double result_delay_ = 0.0;        // s, see delayResults()
   unsigned generation_ = 0;
   std::vector<LoopClosure> closures_;
   std::vector<Pose2D> optimized_;  // see globalHistory()
   LoopStats stats_;
   size_t late_ = 0;
+  size_t rewritten_ = 0;  // see rewrittenScans()
   std::thread worker_;
 };
 

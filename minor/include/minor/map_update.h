@@ -1,6 +1,10 @@
 // Integrating a scan into an occupancy grid (report Algorithm 5, after TinySLAM).
 #pragma once
 
+#include <functional>
+#include <utility>
+#include <vector>
+
 #include "minor/laser_scan.h"
 #include "minor/occupancy_grid.h"
 #include "minor/pose2d.h"
@@ -26,5 +30,16 @@ struct MapUpdateOptions {
 /// behind an obstacle are never made free (the report's §6 limitation).
 void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOptions& options,
                OccupancyGrid* grid);
+
+/// updateMap writing only into the tiles (tile coordinates) for which `inside`
+/// holds: the same cells get the same values as in a grid that took only the
+/// scans written into their tile, in the same order.
+void updateMapWithin(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOptions& options,
+                     const std::function<bool(int, int)>& inside, OccupancyGrid* grid);
+
+/// The tiles (tile coordinates, sorted) holding a cell updateMap would write
+/// for this scan in a grid of `resolution`.
+std::vector<std::pair<int, int>> scanTiles(const ScanPoints& scan, const Pose2D& pose,
+                                           const MapUpdateOptions& options, double resolution);
 
 }  // namespace minor

@@ -4,11 +4,11 @@
 // already converted to points; it knows nothing of ROS.
 #pragma once
 
+#include <array>
+#include <deque>
+#include <memory>
 #include <optional>
 #include <vector>
-
-#include <array>
-#include <memory>
 
 #include "minor/dense_trajectory.h"
 #include "minor/laser_scan.h"
@@ -33,6 +33,7 @@ class Mapper {
     kUpdated,   // the filter was updated
     kGated,     // too little travel since the last update: recorded (and tracked)
     kOdomJump,  // odometry moved implausibly far since the last scan: dropped
+    kHeld,      // held back behind a late loop-closure result; taken once it lands
   };
 
   /// `live`: loop closure never makes a scan wait, and a gated scan is tracked as
@@ -43,7 +44,17 @@ class Mapper {
   explicit Mapper(const SlamOptions& options, bool live = false);
 
   /// Takes one scan, in time order. Odometry is ignored unless options.use_odom.
+  /// Live, while a loop-closure result is due and not ready, scans are held back
+  /// (kHeld) and taken, in order, as soon as it has landed.
   Outcome addScan(ScanInput scan);
+
+  /// Waits for a late loop-closure result and takes the scans held back for it.
+  void releaseHeldScans();
+  /// Scans held back for a late loop-closure result.
+  size_t heldScans() const { return held_.size(); }
+  /// For tests: loop-closure results come this much later (s), as on a loaded
+  /// machine.
+  void delayLoopResults(double seconds) { loop_.delayResults(seconds); }
 
   /// Forgets everything: map, particles, trajectory, closures.
   void reset();
@@ -100,6 +111,8 @@ class Mapper {
   std::vector<LoopClosure> loopClosures() const { return loop_.closures(); }
   /// Searches whose result came later than loop.apply_delay updates (live only).
   size_t loopLate() const { return loop_.late(); }
+  /// Scans written into the matching grid for loop-closure corrections.
+  size_t loopRewrittenScans() const { return loop_.rewrittenScans(); }
 
   const ParticleFilter& filter() const { return filter_; }
   const SlamOptions& options() const { return filter_.options(); }
@@ -130,6 +143,11 @@ class Mapper {
   std::vector<StampedPose> trajectory();
 
  private:
+  /// addScan() once no loop-closure result is waited for.
+  Outcome take(ScanInput scan);
+  /// Lands a late loop-closure result that is ready and takes the scans held
+  /// for it; with `wait`, waits for it first.
+  void releaseHeld(bool wait);
   /// Updates the filter with a scan that passed the gates.
   Outcome update(ScanInput scan, const std::optional<Pose2D>& raw_odom);
   /// A resumed run's first scan when it does not simply continue (restore()).
@@ -151,6 +169,7 @@ class Mapper {
   std::vector<ParticleFilter::TrackRequest> pending_tracks_;
   std::vector<TrackedMotion> tracked_;
   std::vector<std::array<double, 9>> information_;  // each update's match curvature
+  std::deque<ScanInput> held_;  // behind a late loop-closure result, oldest first
   LoopBackEnd loop_;
   bool live_;
   std::optional<Pose2D> resume_pose_;  // explicit initial pose of a pending resume

@@ -134,6 +134,10 @@ class OccupancyGrid {
   /// than `radius` (m) from (x, y). Returns how many tiles it took.
   size_t adoptFarTiles(const OccupancyGrid& from, double x, double y, double radius);
 
+  /// Makes tile (tx, ty) (tile coordinates) `from`'s, shared, or absent when
+  /// `from` has none there.
+  void takeTile(const OccupancyGrid& from, int tx, int ty);
+
   const Tile* tile(int cx, int cy) const {
     const std::shared_ptr<Tile>* t = tiles_.find(cx >> kTileBits, cy >> kTileBits);
     return t ? t->get() : nullptr;

@@ -6,9 +6,12 @@
 // map-update time and scans/s at 10 %, 50 % and 100 % of the run.
 //
 // RATE paces the scans as `rosbag play -r RATE` would (0: as fast as the machine
-// goes), so that loop-closure results come as late as they would live.
+// goes), so that loop-closure results come as late as they would live. `loop`
+// drives the core as the live node does; `await` as slam_offline does (every
+// loop-closure result awaited at its update); `noloop` without loop closure.
 //
-//   benchmark_building [SCANS] [PARTICLES] [loop|noloop] [RATE]   (defaults 5200, 12, loop, 0)
+//   benchmark_building [SCANS] [PARTICLES] [loop|await|noloop] [RATE]
+//   (defaults 5200, 12, loop, 0)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -22,17 +25,11 @@
 
 #include "minor/map_renderer.h"
 #include "minor/mapper.h"
-#include "synthetic_world.h"
+#include "ring_corridor.h"
 
 namespace minor {
 namespace {
 
-constexpr double kSide = 390.0;       // m, corridor centre line: a square ring
-constexpr double kCorridor = 3.0;     // m wide
-constexpr double kRoomDepth = 6.0;    // m
-constexpr double kRoomWidth = 8.0;    // m, a door in each
-constexpr double kDoor = 1.0;         // m
-constexpr double kRange = 50.0;       // m
 constexpr double kScanPeriod = 0.5;   // s (2 Hz, as long-range logs are)
 constexpr double kMapInterval = 2.0;  // s of data between map updates (the node's default)
 
@@ -43,74 +40,6 @@ double vmHwmMb() {
     if (line.rfind("VmHWM:", 0) == 0)
       return std::atof(line.c_str() + 6) / 1024.0;
   return 0.0;
-}
-
-// One side of the ring, along +x from (0, 0) to (kSide, 0) in its own frame: the
-// corridor walls with a door into a room every kRoomWidth on both sides. Rooms
-// vary in depth and have a pillar placed at random, so that no two look alike.
-void addSide(SyntheticWorld* w, const Pose2D& frame, Rng* rng) {
-  auto seg = [&](double x0, double y0, double x1, double y1) {
-    w->addSegment(frame.transform({x0, y0}), frame.transform({x1, y1}));
-  };
-  const double h = kCorridor / 2;
-  for (double x = kCorridor; x + kRoomWidth <= kSide - kCorridor; x += kRoomWidth) {
-    for (double side : {-1.0, 1.0}) {
-      const double y = side * h, depth = kRoomDepth * (0.7 + 0.6 * rng->uniform());
-      const double door = x + 1.0 + (kRoomWidth - 2.0 - kDoor) * rng->uniform();
-      seg(x, y, door, y);  // corridor wall, with the door gap
-      seg(door + kDoor, y, x + kRoomWidth, y);
-      seg(x, y, x, y + side * depth);  // the room
-      seg(x, y + side * depth, x + kRoomWidth, y + side * depth);
-      const double px = x + 1.5 + (kRoomWidth - 3.0) * rng->uniform();
-      const double py = y + side * (1.0 + (depth - 2.0) * rng->uniform());
-      const double r = 0.15 + 0.3 * rng->uniform();
-      seg(px - r, py - r, px + r, py - r);
-      seg(px + r, py - r, px + r, py + r);
-      seg(px + r, py + r, px - r, py + r);
-      seg(px - r, py + r, px - r, py - r);
-    }
-  }
-}
-
-struct Run {
-  std::vector<LaserScan> scans;
-  std::vector<Pose2D> odom, truth;
-};
-
-// Around the ring at `step` m per scan, turning on the spot at the corners;
-// odometry 2 % long with jitter. Only the walls near the laser are ray-cast.
-Run drive(const SyntheticWorld& world, size_t scans, double step) {
-  Run run;
-  Rng rng(17);
-  Pose2D truth(0.0, 0.0, 0.0), odom;
-  auto record = [&](const Pose2D& motion) {
-    if (run.scans.size() >= scans)
-      return;
-    truth = truth.compose(motion);
-    odom = odom.compose(Pose2D(motion.x * 1.02 + rng.normal(0.005), rng.normal(0.003),
-                               motion.theta * 1.01 + rng.normal(0.003)));
-    SyntheticWorld near;
-    for (const auto& s : world.segments()) {
-      const double lo_x = std::min(s.a.x, s.b.x), hi_x = std::max(s.a.x, s.b.x);
-      const double lo_y = std::min(s.a.y, s.b.y), hi_y = std::max(s.a.y, s.b.y);
-      if (lo_x < truth.x + kRange && hi_x > truth.x - kRange && lo_y < truth.y + kRange &&
-          hi_y > truth.y - kRange)
-        near.addSegment(s.a, s.b);
-    }
-    run.scans.push_back(near.scan(truth, 180, -kPi / 2, kPi / 180, 0.1, kRange, 0.01, &rng));
-    run.odom.push_back(odom);
-    run.truth.push_back(truth);
-  };
-  record(Pose2D());
-  while (run.scans.size() < scans) {
-    for (int side = 0; side < 4 && run.scans.size() < scans; ++side) {
-      for (double d = 0.0; d < kSide - 1e-9; d += step)
-        record(Pose2D(step, 0.0, 0.0));
-      for (int k = 0; k < 8; ++k)  // 90 degrees in eight scans
-        record(Pose2D(0.0, 0.0, kPi / 16));
-    }
-  }
-  return run;
 }
 
 struct Window {
@@ -127,27 +56,25 @@ int main(int argc, char** argv) {
   using namespace minor;
   const size_t n = argc > 1 ? static_cast<size_t>(std::atol(argv[1])) : 5200;
   const int particles = argc > 2 ? std::atoi(argv[2]) : 12;
-  const bool loop_closure = !(argc > 3 && std::string(argv[3]) == "noloop");
+  const std::string mode = argc > 3 ? argv[3] : "loop";
+  const bool loop_closure = mode != "noloop";
+  const bool live = mode != "await";
   const double rate = argc > 4 ? std::atof(argv[4]) : 0.0;
 
-  SyntheticWorld world;
-  Rng layout(5);
-  for (int side = 0; side < 4; ++side) {
-    const double a = side * kPi / 2;
-    const Pose2D corners[4] = {Pose2D(0, 0, 0), Pose2D(kSide, 0, 0), Pose2D(kSide, kSide, 0),
-                               Pose2D(0, kSide, 0)};
-    addSide(&world, Pose2D(corners[side].x, corners[side].y, a), &layout);
-  }
+  const RingCorridor ring;  // 390 m sides, a 50 m laser
+  const SyntheticWorld world = ringWorld(ring);
   const auto gen0 = std::chrono::steady_clock::now();
-  const Run run = drive(world, n, 0.3);
+  const RingDrive run = driveRing(ring, world, n, 0.3);
   std::printf(
       "building: %.0f m x %.0f m ring corridor, %zu walls; %zu scans of 180 beams to "
       "%.0f m, %.0f s of data (generated in %.1f s)\n",
-      kSide + kCorridor + 2 * kRoomDepth, kSide + kCorridor + 2 * kRoomDepth,
-      world.segments().size(), run.scans.size(), kRange, run.scans.size() * kScanPeriod,
+      ring.side + ring.corridor + 2 * ring.room_depth,
+      ring.side + ring.corridor + 2 * ring.room_depth, world.segments().size(), run.scans.size(),
+      ring.range, run.scans.size() * kScanPeriod,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - gen0).count());
   if (rate > 0.0)
     std::printf("scans paced at %.1fx real time\n", rate);
+  std::printf("mode: %s\n", mode.c_str());
   std::fflush(stdout);
 
   // The node's shipped settings for long-range lasers (config/long_range.yaml).
@@ -158,8 +85,9 @@ int main(int argc, char** argv) {
   o.scan.no_return_clear_range = 2.0;
   o.loop.min_travel = 10.0;
   o.loop.enabled = loop_closure;
-  Mapper mapper(
-      o, /*live=*/true);  // as the node: gated scans tracked at once, no waiting on the back end
+  // As the node: gated scans tracked at once, scans held back (not waited for)
+  // behind a late loop-closure result.
+  Mapper mapper(o, live);
   MapRenderer renderer(o.resolution, RenderOptions());
 
   const size_t marks[3] = {run.scans.size() / 10, run.scans.size() / 2, run.scans.size()};
@@ -207,6 +135,7 @@ int main(int argc, char** argv) {
       ++mark;
     }
   }
+  mapper.releaseHeldScans();  // the end of the data: what is held is taken now
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Distinct matching-grid tiles: shared ones are counted once.
   std::unordered_set<const Tile*> distinct;
@@ -244,9 +173,9 @@ int main(int argc, char** argv) {
   if (loop_closure)
     std::printf(
         "loop closure: %zu searches, %zu candidates, %zu accepted (%zu partial), %zu "
-        "optimisations, %zu filter corrections, %zu submaps built, %zu results later than "
-        "loop_apply_delay\n",
+        "optimisations, %zu filter corrections (%zu scans written into their grids), %zu "
+        "submaps built, %zu results later than loop_apply_delay\n",
         ls.searches, ls.candidates, ls.accepted, ls.partial, ls.optimizations, ls.corrections,
-        ls.submaps_built, mapper.loopLate());
+        mapper.loopRewrittenScans(), ls.submaps_built, mapper.loopLate());
   return 0;
 }

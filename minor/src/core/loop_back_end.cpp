@@ -1,6 +1,7 @@
 #include "minor/loop_back_end.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "minor/map_update.h"
@@ -17,7 +18,10 @@ constexpr double kInformative = 2.0;
 }  // namespace
 
 LoopBackEnd::LoopBackEnd(const SlamOptions& options, bool wait)
-    : options_(options), wait_(wait), closer_(options.loop, options.map, options.resolution) {
+    : options_(options),
+      wait_(wait),
+      closer_(options.loop, options.map, options.resolution),
+      corrected_(options.resolution, options.map) {
   if (options_.loop.enabled)
     worker_ = std::thread([this] { workerLoop(); });
 }
@@ -35,6 +39,7 @@ LoopBackEnd::~LoopBackEnd() {
 void LoopBackEnd::workerLoop() {
   for (;;) {
     Job job;
+    double delay = 0.0;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       cv_.wait(lock, [this] { return stop_ || job_; });
@@ -43,8 +48,11 @@ void LoopBackEnd::workerLoop() {
       job = std::move(*job_);
       job_.reset();
       busy_ = true;
+      delay = result_delay_;
     }
     Outcome out = run(job);
+    if (delay > 0.0)  // a loaded machine, for tests
+      std::this_thread::sleep_for(std::chrono::duration<double>(delay));
     {
       std::lock_guard<std::mutex> lock(mutex_);
       busy_ = false;
@@ -109,11 +117,19 @@ LoopBackEnd::Outcome LoopBackEnd::run(const Job& job) {
     return out;
   out.correct = true;
   ++out.stats.corrections;
-  // The matching grid the filter goes on with: every scan at its optimised pose.
-  out.grid = OccupancyGrid(options_.resolution);
+  // The matching grid the filter goes on with: every scan at its optimised
+  // pose. Kept from the last correction, only the tiles crossed by scans that
+  // moved are rebuilt (a closure 50 m back moves the last 50 m).
+  if (corrected_generation_ != job.generation) {
+    corrected_.clear();
+    corrected_generation_ = job.generation;
+  }
+  std::vector<std::shared_ptr<const CompactScan>> scans(job.nodes.size());
   for (size_t i = 0; i < job.nodes.size(); ++i)
-    if (job.nodes[i].scan)
-      updateMap(toScanPoints(*job.nodes[i].scan), out.poses[i], options_.map, &out.grid);
+    scans[i] = job.nodes[i].scan;
+  const CorrectedGrid::Cost cost = corrected_.update(scans, out.poses);
+  out.rewritten = cost.replayed + cost.added;
+  out.grid = corrected_.grid();
   return out;
 }
 
@@ -122,6 +138,7 @@ bool LoopBackEnd::apply(const Outcome& out, ParticleFilter* filter) {
     std::lock_guard<std::mutex> lock(mutex_);
     closures_ = out.closures;
     stats_.accumulate(out.stats);
+    rewritten_ += out.rewritten;
     if (out.optimized && !out.correct)
       optimized_ = out.poses;  // the global view, over the filter's own history
   }
@@ -173,13 +190,18 @@ bool LoopBackEnd::afterUpdate(size_t update, ParticleFilter* filter,
     if (in_flight_ && update >= *in_flight_ + static_cast<size_t>(std::max(0, o.apply_delay))) {
       if (wait_)
         cv_.wait(lock, [this] { return outcome_.has_value(); });
-      if (outcome_) {
-        ready = std::move(outcome_);
-        outcome_.reset();
-        if (update > *in_flight_ + static_cast<size_t>(std::max(0, o.apply_delay)))
+      if (!outcome_) {
+        // Live and late: the caller holds the next scans back until it is ready
+        // (waiting()), so that it lands at this very update, as offline.
+        if (!overdue_)
           ++late_;
-        in_flight_.reset();
+        overdue_ = true;
+        return false;
       }
+      ready = std::move(outcome_);
+      outcome_.reset();
+      in_flight_.reset();
+      overdue_ = false;
     }
   }
   if (ready)
@@ -211,6 +233,7 @@ bool LoopBackEnd::finish(ParticleFilter* filter,
       out = std::move(outcome_);
       outcome_.reset();
       in_flight_.reset();
+      overdue_ = false;
     }
     return out;
   };
@@ -242,9 +265,11 @@ void LoopBackEnd::reset() {
   job_.reset();
   outcome_.reset();
   in_flight_.reset();
+  overdue_ = false;
   closures_.clear();
   stats_ = LoopStats();
   late_ = 0;
+  rewritten_ = 0;
 }
 
 std::vector<Pose2D> LoopBackEnd::optimizedPoses() const {
@@ -269,6 +294,31 @@ LoopStats LoopBackEnd::stats() const {
 std::vector<LoopClosure> LoopBackEnd::closures() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return closures_;
+}
+
+bool LoopBackEnd::waiting() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return overdue_ && !outcome_;
+}
+
+bool LoopBackEnd::resultDue() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return overdue_;
+}
+
+void LoopBackEnd::awaitResult() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, [this] { return !overdue_ || outcome_.has_value(); });
+}
+
+void LoopBackEnd::delayResults(double seconds) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  result_delay_ = seconds;
+}
+
+size_t LoopBackEnd::rewrittenScans() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return rewritten_;
 }
 
 size_t LoopBackEnd::late() const {

@@ -1,7 +1,9 @@
 #include "minor/map_update.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <functional>
 
 #include "minor/bresenham.h"
 
@@ -47,10 +49,11 @@ double incidenceSine(const ScanPoints& scan, size_t i) {
   return std::max(std::abs(bx * ty - by * tx) / (range * span), kMinIncidenceSine);
 }
 
-}  // namespace
-
-void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOptions& options,
-               OccupancyGrid* grid) {
+// The one traversal of a scan's cells: `cells.take(x, y)` says whether a cell
+// is written (and may note it); with Cells::kWrite false nothing is written.
+template <typename Cells>
+void traverseScan(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOptions& options,
+                  OccupancyGrid* grid, Cells& cells) {
   const Point2D o = pose.transform(scan.origin);
   // A pose or beam outside the mappable area (NaN, or kMaxMapRadius away) would
   // make the grid grow without bound: such scans and beams are left out.
@@ -95,13 +98,15 @@ void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOption
     clears.push_back(c);
     extend(c, 0.0);
   }
-  grid->reserve(lo_x, lo_y, hi_x, hi_y);
+  if (Cells::kWrite)
+    grid->reserve(lo_x, lo_y, hi_x, hi_y);
 
   OccupancyGrid::WriteCursor cursor;
   // Free-space rays of no-return beams first, so that hits drawn after them win.
   for (const Point2D& e : clears) {
     traceLine(ox, oy, grid->cellIndex(e.x), grid->cellIndex(e.y), [&](int x, int y, int, int) {
-      blend(grid->mutableCell(x, y, &cursor), kCellFree, alpha_free);
+      if (cells.take(x, y))
+        blend(grid->mutableCell(x, y, &cursor), kCellFree, alpha_free);
       return true;
     });
   }
@@ -120,6 +125,8 @@ void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOption
     // its cell the laser happens to be.
     const double base = -(h.x - 0.5 * res) * ux - (h.y - 0.5 * res) * uy;
     traceLine(ox, oy, ex, ey, [&](int x, int y, int, int) {
+      if (!cells.take(x, y))
+        return true;
       // Signed distance of this cell from the hit along the beam.
       const double s = (x * res) * ux + (y * res) * uy + base;
       if (s < -hole) {
@@ -146,7 +153,65 @@ void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOption
       return true;
     });
   }
-  grid->refreshCoarse(lo_x, lo_y, hi_x, hi_y);
+  if (Cells::kWrite)
+    grid->refreshCoarse(lo_x, lo_y, hi_x, hi_y);
+}
+
+struct AllCells {
+  static constexpr bool kWrite = true;
+  bool take(int, int) const { return true; }
+};
+
+// Calls `inside` once per tile in a row of cells of the same tile.
+struct CellsWithin {
+  static constexpr bool kWrite = true;
+  const std::function<bool(int, int)>& inside;
+  int tx = INT_MIN, ty = INT_MIN;
+  bool last = false;
+  bool take(int x, int y) {
+    if ((x >> kTileBits) != tx || (y >> kTileBits) != ty) {
+      tx = x >> kTileBits;
+      ty = y >> kTileBits;
+      last = inside(tx, ty);
+    }
+    return last;
+  }
+};
+
+struct TilesCrossed {
+  static constexpr bool kWrite = false;
+  std::vector<std::pair<int, int>>* tiles;
+  bool take(int x, int y) {
+    const std::pair<int, int> t(x >> kTileBits, y >> kTileBits);
+    if (tiles->empty() || tiles->back() != t)
+      tiles->push_back(t);
+    return false;
+  }
+};
+
+}  // namespace
+
+void updateMap(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOptions& options,
+               OccupancyGrid* grid) {
+  AllCells all;
+  traverseScan(scan, pose, options, grid, all);
+}
+
+void updateMapWithin(const ScanPoints& scan, const Pose2D& pose, const MapUpdateOptions& options,
+                     const std::function<bool(int, int)>& inside, OccupancyGrid* grid) {
+  CellsWithin within{inside};
+  traverseScan(scan, pose, options, grid, within);
+}
+
+std::vector<std::pair<int, int>> scanTiles(const ScanPoints& scan, const Pose2D& pose,
+                                           const MapUpdateOptions& options, double resolution) {
+  std::vector<std::pair<int, int>> tiles;
+  OccupancyGrid geometry(resolution);  // only its cell arithmetic is used
+  TilesCrossed crossed{&tiles};
+  traverseScan(scan, pose, options, &geometry, crossed);
+  std::sort(tiles.begin(), tiles.end());
+  tiles.erase(std::unique(tiles.begin(), tiles.end()), tiles.end());
+  return tiles;
 }
 
 }  // namespace minor

@@ -15,6 +15,11 @@ namespace {
 // robot standing still would otherwise fill.
 constexpr size_t kMaxPendingTracks = 64;
 
+// Scans held back while a loop-closure result is late: beyond this many (a
+// machine that cannot keep up at all) the scan thread waits for the result
+// rather than hold more.
+constexpr size_t kMaxHeldScans = 256;
+
 // Slack over the speed limits, for stamps that jitter.
 constexpr double kJumpSlackXy = 0.5;     // m
 constexpr double kJumpSlackTheta = 0.5;  // rad
@@ -37,6 +42,7 @@ void Mapper::reset() {
   pending_tracks_.clear();
   tracked_.clear();
   information_.clear();
+  held_.clear();
   loop_.reset();
   resume_pose_.reset();
   resume_ = ResumeReport();
@@ -123,6 +129,7 @@ bool Mapper::restore(const SlamState& state, const std::optional<Pose2D>& initia
 }
 
 void Mapper::finish() {
+  releaseHeldScans();
   flushTracking();
   if (!filter_.initialized())
     return;
@@ -137,6 +144,47 @@ void Mapper::finish() {
 }
 
 Mapper::Outcome Mapper::addScan(ScanInput scan) {
+  releaseHeld(false);
+  if (loop_.waiting()) {
+    // A loop-closure result is late: the filter goes on only once it has landed
+    // at the update it was due, so that the map is the one an offline run makes.
+    finished_ = false;
+    held_.push_back(std::move(scan));
+    if (held_.size() >= kMaxHeldScans)
+      releaseHeld(true);
+    return Outcome::kHeld;
+  }
+  return take(std::move(scan));
+}
+
+void Mapper::releaseHeldScans() {
+  releaseHeld(true);
+}
+
+void Mapper::releaseHeld(bool wait) {
+  for (;;) {
+    if (loop_.waiting()) {
+      if (!wait)
+        return;
+      loop_.awaitResult();
+    }
+    if (loop_.resultDue()) {
+      // Lands at the update it was due (the filter has not moved since), and
+      // map->odom follows the correction as it would have then.
+      loop_.afterUpdate(filter_.scanCount() - 1, &filter_, information_);
+      const Pose2D best = filter_.bestPose();
+      map_to_odom_ = last_update_raw_odom_ ? best.compose(last_update_raw_odom_->inverse()) : best;
+      continue;  // the search that starts there may be late in turn
+    }
+    if (held_.empty())
+      return;
+    ScanInput next = std::move(held_.front());
+    held_.pop_front();
+    take(std::move(next));
+  }
+}
+
+Mapper::Outcome Mapper::take(ScanInput scan) {
   const SlamOptions& o = filter_.options();
   if (!o.use_odom)
     scan.odom.reset();

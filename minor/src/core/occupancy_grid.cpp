@@ -121,6 +121,14 @@ size_t OccupancyGrid::adoptFarTiles(const OccupancyGrid& from, double x, double 
   return taken;
 }
 
+void OccupancyGrid::takeTile(const OccupancyGrid& from, int tx, int ty) {
+  const std::shared_ptr<Tile>* t = from.tiles_.find(tx, ty);
+  if (t && *t)
+    tiles_.slot(tx, ty) = *t;
+  else if (tiles_.find(tx, ty))
+    tiles_.slot(tx, ty).reset();
+}
+
 bool OccupancyGrid::sharesTileWith(const OccupancyGrid& other, int cx, int cy) const {
   const Tile* a = tile(cx, cy);
   return a != nullptr && a == other.tile(cx, cy);

@@ -221,6 +221,9 @@ ScanProcessor::Outcome ScanProcessor::processInOrder(const sensor_msgs::LaserSca
     case Mapper::Outcome::kGated:
       ++counts_.gated;
       return Outcome::kSkipped;
+    case Mapper::Outcome::kHeld:  // taken behind a late loop-closure result
+      ++counts_.processed;
+      return Outcome::kProcessed;
     case Mapper::Outcome::kOdomJump: {
       ++counts_.odom_jumps;
       const Pose2D j = mapper_.lastOdomJump();
