@@ -28,14 +28,13 @@ class CorrectedGrid {
   };
 
   /// Brings the grid to `scans` at `poses` (one per update, oldest first; the
-  /// scans of earlier calls keep their index). A scan whose farthest point moved
-  /// by more than a quarter of a cell since it was written makes the tiles it
-  /// crossed and crosses now dirty; every dirty tile is rebuilt from all the
-  /// scans crossing it, in order, and new scans are written into the others.
-  /// A tile's cells depend only on the scans written into it and their order,
-  /// so the grid is the one built from scratch from `poses`, but for scans
-  /// that moved by less than a quarter of a cell. A shorter history than the
-  /// last call's starts over.
+  /// scans of earlier calls keep their index). A scan whose pose changed since
+  /// it was written makes the tiles it crossed and crosses now dirty; every
+  /// dirty tile is rebuilt from all the scans crossing it, in order, and new
+  /// scans are written into the others. A tile's cells depend only on the scans
+  /// written into it and their order, so the grid is the one built from scratch
+  /// from `poses`, bit for bit. A shorter history than the last call's starts
+  /// over.
   Cost update(const std::vector<std::shared_ptr<const CompactScan>>& scans,
               const std::vector<Pose2D>& poses);
 

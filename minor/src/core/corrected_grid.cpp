@@ -10,9 +10,12 @@ namespace minor {
 
 namespace {
 
-// A scan whose farthest point moves less than this share of a cell is left
-// where it was written (as the renderer leaves it).
-constexpr double kMoveCells = 0.25;
+// A scan is written again when its farthest point moves by more than this share
+// of a cell: none, so that the grid is the one built from scratch bit for bit
+// and an offline map does not depend on which corrections came before. (A
+// quarter of a cell, as the renderer leaves, saved nothing where an
+// optimisation moves every node a little, and changed the maps.)
+constexpr double kMoveCells = 0.0;
 
 double farthest(const CompactScan& s) {
   double r2 = 0.0;
